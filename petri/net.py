@@ -1,0 +1,341 @@
+"""The :class:`Net`: an immutable place/transition net with labels.
+
+A net has places (optional capacity), transitions (optional signal label),
+weighted input and output arcs, inhibitor arcs and an initial marking.  Order
+is stable: places and transitions keep the order in which they were declared,
+and every vector or matrix uses that order.
+
+Examples
+--------
+>>> from petri import Net, Place, Transition
+>>> net = Net(
+...     "toggle",
+...     places=[Place("off"), Place("on")],
+...     transitions=[
+...         Transition("switch_on", inputs={"off": 1}, outputs={"on": 1}),
+...         Transition("switch_off", inputs={"on": 1}, outputs={"off": 1}),
+...     ],
+...     initial={"off": 1},
+... )
+>>> net.initial_marking
+(1, 0)
+>>> net.incidence.tolist()
+[[-1, 1], [1, -1]]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from types import MappingProxyType
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from .errors import NetValidationError
+
+__all__ = ["Place", "Transition", "Timeout", "Net", "Marking"]
+
+Marking = tuple  # a tuple of non-negative ints, one per place, in the net's place order
+
+
+def _freeze_arcs(arcs) -> tuple[tuple[str, int], ...]:
+    if arcs is None:
+        return ()
+    if isinstance(arcs, Mapping):
+        items = list(arcs.items())
+    else:
+        items = [(a, 1) if isinstance(a, str) else tuple(a) for a in arcs]
+    return tuple(items)
+
+
+@dataclass(frozen=True)
+class Timeout:
+    """A timer bound to a place: after ``seconds`` in the place, emit ``signal``."""
+
+    seconds: float
+    signal: str
+
+
+@dataclass(frozen=True)
+class Place:
+    """A place.
+
+    Parameters
+    ----------
+    name : str
+        Unique among places.
+    capacity : int or None
+        Maximum number of tokens, or ``None`` for unlimited.
+    description : str
+        Free text for reports.
+    action : str or None
+        Name of the external action an interpreter runs while the place is
+        marked (an interpreted net's place output).  The library only carries it.
+    timeout : Timeout or None
+        Optional timer an interpreter arms while the place is marked.
+    """
+
+    name: str
+    capacity: int | None = None
+    description: str = ""
+    action: str | None = None
+    timeout: Timeout | None = None
+
+
+@dataclass(frozen=True)
+class Transition:
+    """A transition with its arcs.
+
+    Parameters
+    ----------
+    name : str
+        Unique among transitions.
+    label : str or None
+        The signal (event) that fires it; several transitions may share a label.
+    inputs, outputs : mapping or iterable
+        Arc weights by place name (``{"p": 2}``), or a list of place names
+        (weight 1 each).
+    inhibitors : mapping or iterable
+        Inhibitor arcs: the transition is enabled only while the place holds
+        fewer tokens than the arc's weight (weight 1: the place must be empty).
+    description : str
+        Free text for reports.
+    """
+
+    name: str
+    label: str | None = None
+    inputs: Any = ()
+    outputs: Any = ()
+    inhibitors: Any = ()
+    description: str = ""
+
+    def __post_init__(self):
+        for attr in ("inputs", "outputs", "inhibitors"):
+            object.__setattr__(self, attr, _freeze_arcs(getattr(self, attr)))
+
+    @property
+    def signal(self) -> str:
+        """The label, or the name when the transition has no label."""
+        return self.label if self.label is not None else self.name
+
+
+@dataclass(frozen=True, eq=False)
+class Net:
+    """An immutable P/T net with capacities, inhibitor arcs and labels.
+
+    Construction validates the net and raises
+    :class:`~petri.errors.NetValidationError` naming the first problem.
+
+    Matrices are ``|P| × |T|`` integer arrays: ``pre[p, t]`` is the weight of
+    the arc from place ``p`` to transition ``t``, ``post[p, t]`` from ``t`` to
+    ``p``, ``incidence = post - pre``, ``inhibit[p, t]`` the inhibitor weight
+    (0 for none).
+    """
+
+    name: str
+    places: tuple[Place, ...]
+    transitions: tuple[Transition, ...]
+    initial: Mapping[str, int] = field(default_factory=dict)
+    description: str = ""
+    source: str | None = field(default=None, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "places", tuple(self.places))
+        object.__setattr__(self, "transitions", tuple(self.transitions))
+        init = dict(self.initial or {})
+        object.__setattr__(self, "initial", MappingProxyType({k: int(v) for k, v in init.items() if v}))
+        _validate(self, init)
+
+    # ------------------------------------------------------------------ identity
+    def __eq__(self, other):
+        if not isinstance(other, Net):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())
+
+    def _key(self):
+        return (
+            self.name,
+            self.description,
+            self.places,
+            tuple(
+                (t.name, t.label, tuple(sorted(t.inputs)), tuple(sorted(t.outputs)),
+                 tuple(sorted(t.inhibitors)), t.description)
+                for t in self.transitions
+            ),
+            tuple(sorted(self.initial.items())),
+        )
+
+    def __repr__(self):
+        return f"<Net {self.name!r}: {len(self.places)} places, {len(self.transitions)} transitions>"
+
+    # ------------------------------------------------------------------ lookups
+    @cached_property
+    def place_names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.places)
+
+    @cached_property
+    def transition_names(self) -> tuple[str, ...]:
+        return tuple(t.name for t in self.transitions)
+
+    @cached_property
+    def place_index(self) -> Mapping[str, int]:
+        return MappingProxyType({n: i for i, n in enumerate(self.place_names)})
+
+    @cached_property
+    def transition_index(self) -> Mapping[str, int]:
+        return MappingProxyType({n: i for i, n in enumerate(self.transition_names)})
+
+    def place(self, name: str) -> Place:
+        return self.places[self.place_index[name]]
+
+    def transition(self, name: str) -> Transition:
+        return self.transitions[self.transition_index[name]]
+
+    @cached_property
+    def labels(self) -> tuple[str, ...]:
+        """Distinct signal labels in order of first appearance."""
+        seen = {}
+        for t in self.transitions:
+            if t.label is not None:
+                seen.setdefault(t.label, None)
+        return tuple(seen)
+
+    def transitions_labelled(self, label: str) -> tuple[Transition, ...]:
+        """All transitions carrying ``label``, in declaration order."""
+        return tuple(t for t in self.transitions if t.label == label)
+
+    # ------------------------------------------------------------------ markings
+    @cached_property
+    def initial_marking(self) -> Marking:
+        return tuple(self.initial.get(n, 0) for n in self.place_names)
+
+    @cached_property
+    def capacities(self) -> np.ndarray:
+        """Capacity per place, ``-1`` for unlimited."""
+        return np.array([-1 if p.capacity is None else p.capacity for p in self.places], dtype=np.int64)
+
+    def marking(self, m: Mapping[str, int] | Sequence[int]) -> Marking:
+        """Normalise a marking given as a mapping or a sequence to a tuple."""
+        if isinstance(m, Mapping):
+            unknown = [k for k in m if k not in self.place_index]
+            if unknown:
+                raise KeyError(f"unknown place(s) {', '.join(map(str, unknown))} in marking")
+            return tuple(int(m.get(n, 0)) for n in self.place_names)
+        out = tuple(int(x) for x in m)
+        if len(out) != len(self.places):
+            raise ValueError(f"marking has {len(out)} entries, the net has {len(self.places)} places")
+        return out
+
+    def marking_dict(self, m: Sequence[int], *, nonzero: bool = True) -> dict[str, int]:
+        """A marking as ``{place: tokens}`` (only marked places by default)."""
+        return {n: int(k) for n, k in zip(self.place_names, m) if k or not nonzero}
+
+    def format_marking(self, m: Sequence[int]) -> str:
+        """``"X0"`` or ``"p1 + 2·p3"``; ``"∅"`` for the empty marking."""
+        parts = [n if k == 1 else f"{k}·{n}" for n, k in zip(self.place_names, m) if k]
+        return " + ".join(parts) if parts else "∅"
+
+    # ------------------------------------------------------------------ matrices
+    def _matrix(self, attr: str) -> np.ndarray:
+        a = np.zeros((len(self.places), len(self.transitions)), dtype=np.int64)
+        for j, t in enumerate(self.transitions):
+            for p, w in getattr(t, attr):
+                a[self.place_index[p], j] += w
+        a.setflags(write=False)
+        return a
+
+    @cached_property
+    def pre(self) -> np.ndarray:
+        return self._matrix("inputs")
+
+    @cached_property
+    def post(self) -> np.ndarray:
+        return self._matrix("outputs")
+
+    @cached_property
+    def inhibit(self) -> np.ndarray:
+        return self._matrix("inhibitors")
+
+    @cached_property
+    def incidence(self) -> np.ndarray:
+        c = self.post - self.pre
+        c.setflags(write=False)
+        return c
+
+    @property
+    def has_inhibitors(self) -> bool:
+        return bool(self.inhibit.any())
+
+    @property
+    def has_capacities(self) -> bool:
+        return any(p.capacity is not None for p in self.places)
+
+    @property
+    def is_ordinary(self) -> bool:
+        """All arc weights are 1 (no inhibitors)."""
+        return bool(((self.pre <= 1) & (self.post <= 1)).all()) and not self.has_inhibitors
+
+    # ------------------------------------------------------------------ edits
+    def replace(self, **changes) -> "Net":
+        """A copy with some fields replaced (the net itself stays immutable)."""
+        fields = dict(name=self.name, places=self.places, transitions=self.transitions,
+                      initial=dict(self.initial), description=self.description, source=self.source)
+        fields.update(changes)
+        return Net(**fields)
+
+
+def _validate(net: Net, init: dict) -> None:
+    src = net.source
+
+    def fail(where, expected, found):
+        raise NetValidationError(src, where, expected, found)
+
+    if not net.places:
+        fail(None, "at least one place", "a net with no places")
+    seen = set()
+    for p in net.places:
+        if not isinstance(p.name, str) or not p.name:
+            fail(None, "a non-empty place name", repr(p.name))
+        if p.name in seen:
+            fail(f"place {p.name!r}", "unique place names", f"place {p.name!r} declared twice")
+        seen.add(p.name)
+        if p.capacity is not None and (isinstance(p.capacity, bool) or not isinstance(p.capacity, int) or p.capacity < 1):
+            fail(f"place {p.name!r}", "a capacity that is a positive integer", repr(p.capacity))
+    tseen = set()
+    for t in net.transitions:
+        if not isinstance(t.name, str) or not t.name:
+            fail(None, "a non-empty transition name", repr(t.name))
+        if t.name in tseen:
+            fail(f"transition {t.name!r}", "unique transition names",
+                 f"transition {t.name!r} declared twice")
+        if t.name in seen:
+            fail(f"transition {t.name!r}", "transition names distinct from place names",
+                 f"{t.name!r} names both a place and a transition")
+        tseen.add(t.name)
+        for kind in ("inputs", "outputs", "inhibitors"):
+            arc_places = set()
+            for p, w in getattr(t, kind):
+                if p not in seen:
+                    fail(f"transition {t.name!r}", f"{kind} naming declared places",
+                         f"unknown place {p!r}")
+                if p in arc_places:
+                    fail(f"transition {t.name!r}", f"each place once in {kind}",
+                         f"place {p!r} repeated")
+                arc_places.add(p)
+                if isinstance(w, bool) or not isinstance(w, int) or w < 1:
+                    fail(f"transition {t.name!r}", "arc weights that are positive integers",
+                         f"weight {w!r} on the arc with {p!r}")
+    for p, k in init.items():
+        if p not in seen:
+            fail("initial marking", "declared places", f"unknown place {p!r}")
+        if isinstance(k, bool) or not isinstance(k, int):
+            fail(f"initial marking of {p!r}", "a non-negative integer", repr(k))
+        if k < 0:
+            fail(f"initial marking of {p!r}", "a non-negative number of tokens", str(k))
+        cap = net.place(p).capacity if p in seen else None
+        if cap is not None and k > cap:
+            fail(f"initial marking of {p!r}", f"at most its capacity {cap}", f"{k} tokens")
