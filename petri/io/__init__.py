@@ -1,0 +1,64 @@
+"""Net file formats: our YAML schema, PNML (ISO/IEC 15909-2 P/T nets) and Graphviz DOT.
+
+:func:`load_net` picks the reader from the file's content (an XML document
+starting with ``<pnml`` or ``<?xml`` is PNML, anything else YAML).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import NetFileError
+from .dot import to_dot
+from .pnml import dump_pnml, dumps_pnml, load_pnml, loads_pnml
+from .yaml_net import dump_yaml, dumps_yaml, load_yaml_net, loads_yaml_net
+
+__all__ = [
+    "load_net", "save_net",
+    "load_yaml_net", "loads_yaml_net", "dump_yaml", "dumps_yaml",
+    "load_pnml", "loads_pnml", "dump_pnml", "dumps_pnml",
+    "to_dot",
+]
+
+
+def _read_text(path: Path) -> str:
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise NetFileError(str(path), None, "an existing net file", "no such file") from None
+    except IsADirectoryError:
+        raise NetFileError(str(path), None, "a net file", "a directory") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise NetFileError(str(path), f"byte {exc.start}", "UTF-8 text (YAML or PNML)",
+                           "bytes that are not UTF-8") from None
+
+
+def load_net(path):
+    """Load a net from a YAML (``.yaml``/``.yml``) or PNML (``.pnml``/``.xml``) file.
+
+    Raises
+    ------
+    NetFileError
+        Naming the file, the line (YAML) or element id (PNML), what was
+        expected and what was found.
+    """
+    path = Path(path)
+    text = _read_text(path)
+    head = text.lstrip()[:200].lower()
+    suffix = path.suffix.lower()
+    if suffix in (".pnml", ".xml") or head.startswith("<?xml") or head.startswith("<pnml"):
+        return loads_pnml(text, str(path))
+    return loads_yaml_net(text, str(path))
+
+
+def save_net(net, path) -> None:
+    """Write ``net`` as PNML or YAML according to the file's suffix."""
+    path = Path(path)
+    if path.suffix.lower() in (".pnml", ".xml"):
+        dump_pnml(net, path)
+    elif path.suffix.lower() == ".dot":
+        path.write_text(to_dot(net), encoding="utf-8")
+    else:
+        dump_yaml(net, path)

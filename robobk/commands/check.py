@@ -1,0 +1,105 @@
+"""``robobk check NET``: load, validate and explore a net; report deadlocks and bounds.
+
+Exit status: 0 no deadlock, 1 a deadlock (or an unbounded net), 2 bad input,
+3 the state limit was reached before the answer was known.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from petri.errors import StateSpaceLimit, Unbounded
+from petri.io import load_net
+from petri.statespace import explore
+
+EXIT_LIMIT = 3
+
+
+def register(sub):
+    p = sub.add_parser("check", help="load a net (YAML or PNML), explore it, report deadlocks and bounds",
+                       description=__doc__.split("\n\n")[0])
+    p.add_argument("net", help="net file: .yaml (robobk-net/1) or .pnml")
+    p.add_argument("--max-states", type=int, default=5_000_000, metavar="N",
+                   help="stop after N reachable markings (default: %(default)s)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def summarise(net, max_states):
+    """The ``check`` summary as a dict (the ``--json`` object)."""
+    out = {
+        "net": net.name,
+        "places": len(net.places),
+        "transitions": len(net.transitions),
+    }
+    try:
+        ss = explore(net, max_states=max_states)
+    except Unbounded as exc:
+        out.update(states=None, edges=None, deadlocks=None, bounded=False, safe=False,
+                   dead_transitions=None, unbounded_places=exc.places, unbounded_trace=exc.trace)
+        return out, None
+    bounds = ss.place_bounds()
+    out.update(
+        states=ss.num_states,
+        edges=ss.num_edges,
+        deadlocks=[{"marking": net.marking_dict(ss.markings[d]), "trace": ss.trace_to(d)}
+                   for d in ss.deadlocks()],
+        bounded=True,
+        safe=all(k <= 1 for k in bounds.values()),
+        bound=max(bounds.values()) if bounds else 0,
+        place_bounds=bounds,
+        max_tokens_per_marking=ss.max_tokens_per_marking(),
+        dead_transitions=ss.dead_transitions(),
+    )
+    return out, ss
+
+
+def run(args) -> int:
+    if args.max_states is not None and args.max_states < 1:
+        print(f"robobk check: error: --max-states expects a positive integer, found {args.max_states}",
+              file=sys.stderr)
+        return 2
+    net = load_net(args.net)
+    try:
+        out, _ = summarise(net, args.max_states)
+    except StateSpaceLimit as exc:
+        print(f"robobk check: {args.net}: {exc}", file=sys.stderr)
+        return EXIT_LIMIT
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        _print_text(net, args.net, out)
+    if not out["bounded"]:
+        return 1
+    return 1 if out["deadlocks"] else 0
+
+
+def _print_text(net, path, out):
+    w = print
+    w(f"net {net.name!r} ({path})")
+    names = " ".join(net.place_names)
+    w(f"  places:             {out['places']}" + (f"  ({names})" if len(names) < 90 else ""))
+    labels = net.labels
+    w(f"  transitions:        {out['transitions']}"
+      + (f"  ({len(labels)} signals: {' '.join(labels)})" if labels and len(labels) < 20 else ""))
+    if not out["bounded"]:
+        w(f"  bounded:            NO: {', '.join(out['unbounded_places'])} can grow without limit")
+        w(f"    pumping sequence: {' '.join(out['unbounded_trace'])}")
+        return
+    w(f"  reachable markings: {out['states']}")
+    w(f"  edges:              {out['edges']}")
+    if out["deadlocks"]:
+        w(f"  deadlocks:          {len(out['deadlocks'])}")
+        for d in out["deadlocks"][:10]:
+            m = " + ".join(k if v == 1 else f"{v}·{k}" for k, v in d["marking"].items()) or "∅"
+            w(f"    - {m}")
+            w(f"      reached by: {' '.join(d['trace']) or '(the initial marking)'}")
+        if len(out["deadlocks"]) > 10:
+            w(f"    … {len(out['deadlocks']) - 10} more (use --json for all)")
+    else:
+        w("  deadlocks:          none")
+    safe = "safe (at most 1 token per place)" if out["safe"] else f"{out['bound']}-bounded, not safe"
+    w(f"  bounded:            yes, {safe}")
+    dead = out["dead_transitions"]
+    w(f"  dead transitions:   {'none' if not dead else ', '.join(dead)}")
