@@ -1,0 +1,19 @@
+"""The supervisor runtime: any net from data, executed against a :class:`~robobk.plants.Plant`.
+
+See :mod:`robobk.supervisor.core` for the semantics, :mod:`.log` for the log
+format, :mod:`.replay` for ``robobk replay`` and :mod:`.actions` for the
+feeding robot's place actions.
+"""
+
+from .config import DEFAULT_EVENT_SIGNALS, SupervisorConfig, TimeoutSpec
+from .core import Action, ActionContext, BindingError, Supervisor
+from .invariants import broken_invariants, p_invariant_basis
+from .log import JsonlLog, MemoryLog, read_log
+from .queue import Event, EventQueue
+
+__all__ = [
+    "Supervisor", "Action", "ActionContext", "BindingError",
+    "SupervisorConfig", "TimeoutSpec", "DEFAULT_EVENT_SIGNALS",
+    "Event", "EventQueue", "JsonlLog", "MemoryLog", "read_log",
+    "p_invariant_basis", "broken_invariants",
+]

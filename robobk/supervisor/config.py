@@ -1,0 +1,83 @@
+"""The supervisor's configuration, as data (``models/supervisor.yaml``, key ``supervisor``).
+
+Examples
+--------
+>>> cfg = SupervisorConfig()
+>>> cfg.emergency_label, cfg.event_signals["stall"]
+('u8', 'u8')
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["SupervisorConfig", "TimeoutSpec", "DEFAULT_EVENT_SIGNALS"]
+
+#: Plant event name → net signal.  Faults stop the robot (u8); the user's
+#: buttons pause (u10), release the e-stop (u9) and confirm/start (u1).
+DEFAULT_EVENT_SIGNALS = {
+    "estop_pressed": "u8",
+    "stall": "u8",
+    "limit": "u8",
+    "collision": "u8",
+    "link_lost": "u8",
+    "camera_lost": "u8",
+    "safety_violation": "u8",
+    "pause_requested": "u10",
+    "estop_released": "u9",
+    "start_requested": "u1",
+}
+
+
+@dataclass(frozen=True)
+class TimeoutSpec:
+    """After ``seconds`` in the place, offer ``signal`` to the net."""
+
+    seconds: float
+    signal: str
+
+    def __post_init__(self):
+        if not self.seconds > 0:
+            raise ValueError(f"a timeout must last more than 0 s, found {self.seconds}")
+
+
+@dataclass(frozen=True)
+class SupervisorConfig:
+    """How the supervisor binds a net to a plant.
+
+    Attributes
+    ----------
+    emergency_label : str
+        The net's emergency signal: it pre-empts every queued event, and a
+        marking that breaks an invariant is replaced by the marking its
+        transitions lead to.
+    event_signals : dict
+        Plant event name → signal (see :data:`DEFAULT_EVENT_SIGNALS`).  Keys
+        given here replace the defaults one by one; map to ``""`` to ignore.
+    timeouts : dict
+        Place → :class:`TimeoutSpec`, overriding the net's own place timeouts.
+    bindings : dict
+        Place → action name, overriding the net's ``action`` field.
+    strict_bindings : bool
+        An action name without an implementation is an error (else the place
+        gets no action and the start record says so).
+    check_invariants : bool
+        Check every reached marking against the P-invariants.
+    period_s : float
+        Control period of :meth:`Supervisor.run` (plant time per step).
+    """
+
+    emergency_label: str = "u8"
+    event_signals: dict[str, str] = field(default_factory=dict)
+    timeouts: dict[str, TimeoutSpec] = field(default_factory=dict)
+    bindings: dict[str, str] = field(default_factory=dict)
+    strict_bindings: bool = True
+    check_invariants: bool = True
+    period_s: float = 0.01
+
+    def __post_init__(self):
+        merged = dict(DEFAULT_EVENT_SIGNALS)
+        merged.update(self.event_signals)
+        object.__setattr__(self, "event_signals", {k: v for k, v in merged.items() if v})
+        if not self.period_s > 0:
+            raise ValueError(f"period_s must be more than 0, found {self.period_s}")
