@@ -31,7 +31,7 @@ Examples
 >>> sup.process()
 3
 >>> sup.place, sup.fired, [r["event"]["signal"] for r in sup.rejected]
-('stop', [], ['halt', 'go'])
+('stop', ['e_off'], ['halt', 'go'])
 """
 
 from __future__ import annotations
