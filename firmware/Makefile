@@ -1,0 +1,66 @@
+# RoboBK firmware: `make` (AVR image + size report), `make host-test` (portable core under
+# ASan/UBSan with doctest), `make sim` (the simavr firmware-in-the-loop harness).
+# Everything built goes to build/.
+BUILD   ?= build
+SRC     := robobk/src
+MCU     := atmega328p
+F_CPU   := 16000000UL
+
+AVR_CXX  := avr-g++
+AVR_OBJCOPY := avr-objcopy
+AVR_SIZE := avr-size
+AVR_FLAGS := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -Os -g -Wall -Wextra -std=gnu++11 \
+    -ffunction-sections -fdata-sections -fno-exceptions -fno-threadsafe-statics -MMD -MP
+AVR_LDFLAGS := -mmcu=$(MCU) -Wl,--gc-sections
+
+AVR_SRCS := $(wildcard $(SRC)/*.cpp)
+AVR_OBJS := $(patsubst $(SRC)/%.cpp,$(BUILD)/avr/%.o,$(AVR_SRCS)) \
+    $(BUILD)/avr/robobk_ino.o $(BUILD)/avr/main.o
+
+HOST_CXX ?= g++
+HOST_FLAGS := -std=c++17 -g -O1 -Wall -Wextra -fsanitize=address,undefined \
+    -fno-sanitize-recover=all -I$(SRC) -MMD -MP
+CORE := frame ramp planner config
+HOST_OBJS := $(patsubst %,$(BUILD)/host/%.o,$(CORE)) \
+    $(patsubst test/%.cpp,$(BUILD)/host/test_%.o,$(wildcard test/*.cpp))
+
+SIM_CC ?= gcc
+SIM_FLAGS := -std=gnu11 -O2 -g -Wall $(shell pkg-config --cflags simavr 2>/dev/null) -MMD -MP
+SIM_LIBS := $(shell pkg-config --libs simavr 2>/dev/null || echo -lsimavr) -lelf -lutil -lm
+
+.PHONY: all host-test sim size clean
+all: $(BUILD)/robobk.hex size
+
+$(BUILD)/avr/%.o: $(SRC)/%.cpp | $(BUILD)/avr
+	$(AVR_CXX) $(AVR_FLAGS) -c $< -o $@
+$(BUILD)/avr/robobk_ino.o: robobk/robobk.ino | $(BUILD)/avr
+	$(AVR_CXX) $(AVR_FLAGS) -x c++ -c $< -o $@
+$(BUILD)/avr/main.o: plain/main.cpp | $(BUILD)/avr
+	$(AVR_CXX) $(AVR_FLAGS) -c $< -o $@
+$(BUILD)/robobk.elf: $(AVR_OBJS)
+	$(AVR_CXX) $(AVR_LDFLAGS) $^ -o $@ -lm
+$(BUILD)/robobk.hex: $(BUILD)/robobk.elf
+	$(AVR_OBJCOPY) -O ihex -R .eeprom $< $@
+size: $(BUILD)/robobk.elf
+	@$(AVR_SIZE) -C --mcu=$(MCU) $< 2>/dev/null || $(AVR_SIZE) $<
+
+$(BUILD)/host/%.o: $(SRC)/%.cpp | $(BUILD)/host
+	$(HOST_CXX) $(HOST_FLAGS) -c $< -o $@
+$(BUILD)/host/test_%.o: test/%.cpp | $(BUILD)/host
+	$(HOST_CXX) $(HOST_FLAGS) -c $< -o $@
+$(BUILD)/host/core-tests: $(HOST_OBJS)
+	$(HOST_CXX) $(HOST_FLAGS) $^ -o $@
+host-test: $(BUILD)/host/core-tests
+	$(BUILD)/host/core-tests
+
+sim: $(BUILD)/robobk.elf $(BUILD)/robobk-sim
+$(BUILD)/robobk-sim: sim/harness.c | $(BUILD)
+	$(SIM_CC) $(SIM_FLAGS) $< -o $@ $(SIM_LIBS)
+
+$(BUILD) $(BUILD)/avr $(BUILD)/host:
+	mkdir -p $@
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(wildcard $(BUILD)/avr/*.d $(BUILD)/host/*.d $(BUILD)/*.d)

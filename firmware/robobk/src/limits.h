@@ -1,0 +1,19 @@
+/* limits.h - homing against the X/Y/Z limit switches (AVR).
+ *
+ * HOME(mask): axes with a switch (HOMING_DIR != 0) seek it at HOMING_SPEED, back off slowly
+ * until it opens, take HOME_POSITION there, then move HOMING_PULLOFF steps clear.  An axis
+ * without a switch (joint 4, the 28BYJ-48) takes HOME_POSITION where it stands.
+ */
+#ifndef ROBOBK_LIMITS_H
+#define ROBOBK_LIMITS_H
+
+#include <stdint.h>
+
+extern uint8_t homed_mask;   /* bit i: joint i's position is known */
+
+void homing_start(uint8_t mask);
+void homing_poll(void);
+void homing_abort(void);
+uint8_t homing_active(void);
+
+#endif

@@ -1,0 +1,106 @@
+# RoboBK wire protocol: the single source of every constant shared by the firmware and the host.
+# scripts/gen_protocol.py turns this file into firmware/robobk/src/protocol_gen.h and
+# robobk/hardware/protocol_gen.py; tests/firmware/test_protocol_gen.py fails if they drift.
+# Multi-byte fields are little-endian, except the CRC, which is sent high byte first.
+version: 1
+baud: 115200
+watchdog_ms: 250          # no valid frame for this long while drivers are enabled -> stop, drivers off
+frame:
+  sync: 0x7E              # last byte of every frame; idle filler between frames
+  min_len: 6              # len + seq + type + crc16 + sync
+  max_len: 64             # total frame length, len byte included
+  crc: CRC-16/CCITT-FALSE # poly 0x1021, init 0xFFFF, no reflection, no xor; over len, seq, payload
+  crc_poly: 0x1021
+  crc_init: 0xFFFF
+  interbyte_timeout_ms: 20  # a frame whose bytes stop arriving for this long is dropped
+  layout: "<len:u8><seq:u8><payload: type:u8 + fields><crc16:u16 big-endian><sync:u8>"
+
+# Commands (host -> MCU).  args/reply are the fields after the type byte (reply after ACK + cmd).
+# idempotent commands are re-executed on a retransmission; the others are answered from the
+# MCU's cache of its last reply, so a lost ACK never queues a move twice.
+commands:
+  PING:        {code: 0x01, idempotent: true,  args: [], reply: [[protocol, u8], [firmware, u16], [tick_hz, u16]]}
+  STATUS:      {code: 0x02, idempotent: true,  args: [],
+                reply: [[state, u8], [alarm, u8], [homed, u8], [flags, u8], [queue, u8], [free, u8],
+                        [pos0, i32], [pos1, i32], [pos2, i32], [pos3, i32]]}
+  HOME:        {code: 0x03, idempotent: false, args: [[mask, u8]], reply: []}
+  MOVE:        {code: 0x04, idempotent: false,
+                args: [[pos0, i32], [pos1, i32], [pos2, i32], [pos3, i32], [duration_ms, u16]],
+                reply: [[id, u8]]}
+  STOP:        {code: 0x05, idempotent: false, args: [], reply: []}
+  ESTOP:       {code: 0x06, idempotent: false, args: [], reply: []}
+  ENABLE:      {code: 0x07, idempotent: false, args: [], reply: []}
+  DISABLE:     {code: 0x08, idempotent: false, args: [], reply: []}
+  RESET_ALARM: {code: 0x09, idempotent: false, args: [], reply: []}
+  SET_CONFIG:  {code: 0x0A, idempotent: false, args: [[param, u8], [axis, u8], [value, i32]], reply: []}
+  GET_CONFIG:  {code: 0x0B, idempotent: true,  args: [[param, u8], [axis, u8]], reply: [[value, i32]]}
+
+# Replies (MCU -> host), same seq as the command they answer.
+replies:
+  ACK: {code: 0x40, fields: [[cmd, u8]]}          # followed by the command's reply fields
+  NAK: {code: 0x41, fields: [[cmd, u8], [error, u8]]}
+
+# Events (MCU -> host, unsolicited; seq is the MCU's event counter).
+events:
+  BOOT:      {code: 0x60, fields: [[cause, u8]]}     # cause: MCUSR bits (1 power-on, 2 external, 4 brown-out, 8 watchdog)
+  MOVE_DONE: {code: 0x61, fields: [[id, u8], [pos0, i32], [pos1, i32], [pos2, i32], [pos3, i32]]}
+  LIMIT_HIT: {code: 0x62, fields: [[mask, u8], [pos0, i32], [pos1, i32], [pos2, i32], [pos3, i32]]}
+  ESTOP:     {code: 0x63, fields: [[source, u8]]}    # source: an ALARM code (ESTOP_PIN or ESTOP_CMD)
+  WATCHDOG:  {code: 0x64, fields: []}
+  FAULT:     {code: 0x65, fields: [[code, u8]]}      # code: an ALARM code
+  HOMED:     {code: 0x66, fields: [[mask, u8]]}
+
+# NAK error codes.
+errors:
+  CRC: 1            # CRC mismatch (seq of the NAK is not trustworthy)
+  FRAME: 2          # bad length, missing sync, payload too short
+  UNKNOWN: 3        # unknown command code
+  ARGS: 4           # wrong argument length
+  NOT_HOMED: 5      # MOVE before every joint is homed
+  ALARM: 6          # an alarm is latched: RESET_ALARM, then HOME
+  QUEUE_FULL: 7     # move queue full; retry after a MOVE_DONE
+  DISABLED: 8       # drivers are disabled: ENABLE first
+  BUSY: 9           # not allowed while moving or homing
+  RANGE: 10         # parameter, axis or value out of range
+
+# STATUS.state
+states:
+  IDLE: 0
+  MOVING: 1
+  HOMING: 2
+  ALARM: 3
+  DISABLED: 4
+
+# STATUS.alarm, ESTOP.source, FAULT.code
+alarms:
+  NONE: 0
+  ESTOP_PIN: 1
+  ESTOP_CMD: 2
+  WATCHDOG: 3
+  LIMIT: 4
+  HOMING_FAILED: 5
+
+# STATUS.flags bits
+flags:
+  ENABLED: 0x01
+  ESTOP_PIN: 0x02
+  LIMIT_X: 0x04
+  LIMIT_Y: 0x08
+  LIMIT_Z: 0x10
+
+# SET_CONFIG / GET_CONFIG parameters: per axis (0..3) unless noted; [min, max, default J1..J4]
+config:
+  MAX_SPEED:      {code: 1, min: 1, max: 20000, default: [800, 800, 800, 380]}   # steps/s
+  ACCEL:          {code: 2, min: 1, max: 200000, default: [1000, 1000, 1000, 500]} # steps/s^2
+  MICROSTEP:      {code: 3, min: 1, max: 16, default: [4, 4, 4, 1]}   # informational: A4988 jumpers
+  HOMING_SPEED:   {code: 4, min: 1, max: 5000, default: [400, 400, 400, 0]}    # steps/s
+  HOMING_PULLOFF: {code: 5, min: 0, max: 5000, default: [40, 40, 40, 0]}       # steps
+  HOME_POSITION:  {code: 6, min: -1000000, max: 1000000, default: [0, 0, 0, 0]} # steps at the switch
+  MAX_TRAVEL:     {code: 7, min: 1, max: 1000000, default: [20000, 20000, 20000, 0]} # homing seek limit
+  DIR_INVERT:     {code: 8, min: 0, max: 1, default: [0, 0, 0, 0]}
+  HOMING_DIR:     {code: 9, min: -1, max: 1, default: [-1, -1, -1, 0]}  # 0: no switch, HOME declares 0
+
+axes: 4
+step_tick_hz: 25000      # step timer rate: the fastest step rate of any axis
+segment_ticks: 50        # ticks per precomputed segment (2 ms)
+move_queue: 8

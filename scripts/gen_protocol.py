@@ -1,0 +1,260 @@
+#!/usr/bin/env python3
+"""Generate the firmware header and the Python module of the RoboBK wire protocol.
+
+The one source is ``protocol/robobk-protocol.yaml``.  This script writes
+
+* ``firmware/robobk/src/protocol_gen.h`` (C macros for the firmware), and
+* ``robobk/hardware/protocol_gen.py`` (enums and struct formats for the host),
+
+both committed.  ``--check`` writes nothing and exits 1 if either file differs from
+what the source produces (the test suite runs the same comparison).
+
+Usage::
+
+    python scripts/gen_protocol.py          # regenerate
+    python scripts/gen_protocol.py --check  # fail on drift
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from petri.errors import NetFileError  # noqa: E402
+from petri.yamlio import load_yaml, type_name  # noqa: E402
+
+SOURCE = ROOT / "protocol" / "robobk-protocol.yaml"
+HEADER = ROOT / "firmware" / "robobk" / "src" / "protocol_gen.h"
+MODULE = ROOT / "robobk" / "hardware" / "protocol_gen.py"
+
+TYPES = {"u8": ("B", 1), "i8": ("b", 1), "u16": ("H", 2), "i16": ("h", 2),
+         "u32": ("I", 4), "i32": ("i", 4)}
+SECTIONS = ("commands", "replies", "events", "errors", "states", "alarms", "flags", "config")
+
+
+class Spec:
+    """The validated protocol source (plain dicts, insertion ordered)."""
+
+    def __init__(self, doc):
+        self.doc = doc
+        d = doc.data
+        if not isinstance(d, dict):
+            raise doc.error((), "a mapping of protocol sections", type_name(d))
+        for key in ("version", "baud", "watchdog_ms", "frame", "axes", "step_tick_hz",
+                    "segment_ticks", "move_queue") + SECTIONS:
+            if key not in d:
+                raise doc.error((), f"a key {key!r}", "no such key")
+        self.d = d
+        for sec in ("commands", "replies", "events"):
+            self._check_codes(sec, lambda v: v.get("code") if isinstance(v, dict) else None)
+        for sec in ("errors", "states", "alarms", "flags"):
+            self._check_codes(sec, lambda v: v)
+        self._check_codes("config", lambda v: v.get("code") if isinstance(v, dict) else None)
+        for sec, key in (("commands", "args"), ("commands", "reply"), ("replies", "fields"),
+                         ("events", "fields")):
+            for name, v in d[sec].items():
+                fields = v.get(key)
+                if not isinstance(fields, list):
+                    raise doc.error((sec, name, key), "a list of [name, type]", type_name(fields))
+                for i, f in enumerate(fields):
+                    if (not isinstance(f, list) or len(f) != 2 or not isinstance(f[0], str)
+                            or f[1] not in TYPES):
+                        raise doc.error((sec, name, key, i),
+                                        f"[name, type] with type one of {sorted(TYPES)}",
+                                        repr(f))
+        fr = d["frame"]
+        overhead = 5  # len, seq, crc16, sync
+        for name, v in d["commands"].items():
+            for key, extra in (("args", 1), ("reply", 2)):
+                n = overhead + extra + self.size(v[key])
+                if n > fr["max_len"]:
+                    raise doc.error(("commands", name, key),
+                                    f"a frame of at most {fr['max_len']} bytes", f"{n} bytes")
+        for name, v in d["config"].items():
+            dflt = v.get("default")
+            if not (isinstance(dflt, list) and len(dflt) == d["axes"]):
+                raise doc.error(("config", name, "default"), f"a list of {d['axes']} integers",
+                                type_name(dflt))
+            for i, x in enumerate(dflt):
+                if x != 0 and not v["min"] <= x <= v["max"]:
+                    raise doc.error(("config", name, "default", i),
+                                    f"0 or a value in [{v['min']}, {v['max']}]", str(x))
+
+    def _check_codes(self, sec, code_of):
+        seen = {}
+        items = self.d[sec]
+        if not isinstance(items, dict) or not items:
+            raise self.doc.error((sec,), "a non-empty mapping", type_name(items))
+        for name, v in items.items():
+            code = code_of(v)
+            if not isinstance(code, int) or isinstance(code, bool) or not 0 <= code <= 255:
+                raise self.doc.error((sec, name), "an integer code 0..255", type_name(code))
+            if code in seen:
+                raise self.doc.error((sec, name), "a unique code",
+                                     f"code {code:#04x} also used by {seen[code]}")
+            seen[code] = name
+
+    @staticmethod
+    def size(fields):
+        return sum(TYPES[t][1] for _, t in fields)
+
+    @staticmethod
+    def fmt(fields):
+        return "<" + "".join(TYPES[t][0] for _, t in fields)
+
+
+def load_spec(path=SOURCE) -> Spec:
+    return Spec(load_yaml(path))
+
+
+def render_header(s: Spec) -> str:
+    d = s.d
+    fr = d["frame"]
+    out = ["/* Generated by scripts/gen_protocol.py from protocol/robobk-protocol.yaml."
+           " Do not edit. */",
+           "#ifndef ROBOBK_PROTOCOL_GEN_H", "#define ROBOBK_PROTOCOL_GEN_H", ""]
+    define = lambda n, v: out.append(f"#define {n:<34} {v}")  # noqa: E731
+    define("RBK_PROTOCOL_VERSION", d["version"])
+    define("RBK_BAUD", f"{d['baud']}UL")
+    define("RBK_WATCHDOG_MS", d["watchdog_ms"])
+    define("RBK_AXES", d["axes"])
+    define("RBK_STEP_TICK_HZ", f"{d['step_tick_hz']}UL")
+    define("RBK_SEGMENT_TICKS", d["segment_ticks"])
+    define("RBK_MOVE_QUEUE", d["move_queue"])
+    define("RBK_SYNC", f"0x{fr['sync']:02X}")
+    define("RBK_MIN_LEN", fr["min_len"])
+    define("RBK_MAX_LEN", fr["max_len"])
+    define("RBK_CRC_POLY", f"0x{fr['crc_poly']:04X}")
+    define("RBK_CRC_INIT", f"0x{fr['crc_init']:04X}")
+    define("RBK_INTERBYTE_TIMEOUT_MS", fr["interbyte_timeout_ms"])
+    out.append("")
+    idem = 0
+    for name, v in d["commands"].items():
+        define(f"RBK_CMD_{name}", f"0x{v['code']:02X}")
+        define(f"RBK_CMD_{name}_ARGS_LEN", s.size(v["args"]))
+        define(f"RBK_CMD_{name}_REPLY_LEN", s.size(v["reply"]))
+        if v["idempotent"]:
+            idem |= 1 << v["code"]
+    define("RBK_IDEMPOTENT_MASK", f"0x{idem:08X}UL")
+    out.append("")
+    for name, v in d["replies"].items():
+        define(f"RBK_{name}", f"0x{v['code']:02X}")
+    for name, v in d["events"].items():
+        define(f"RBK_EVT_{name}", f"0x{v['code']:02X}")
+        define(f"RBK_EVT_{name}_LEN", s.size(v["fields"]))
+    out.append("")
+    for sec, prefix in (("errors", "ERR"), ("states", "STATE"), ("alarms", "ALARM"),
+                        ("flags", "FLAG")):
+        for name, v in d[sec].items():
+            define(f"RBK_{prefix}_{name}", f"0x{v:02X}" if sec == "flags" else v)
+        out.append("")
+    ncfg = 0
+    for name, v in d["config"].items():
+        define(f"RBK_CFG_{name}", v["code"])
+        define(f"RBK_CFG_{name}_MIN", f"{v['min']}L")
+        define(f"RBK_CFG_{name}_MAX", f"{v['max']}L")
+        define(f"RBK_CFG_{name}_DEFAULT", "{" + ", ".join(str(x) for x in v["default"]) + "}")
+        ncfg = max(ncfg, v["code"])
+    define("RBK_CFG_COUNT", ncfg + 1)
+    out += ["", "#endif", ""]
+    return "\n".join(out)
+
+
+def render_module(s: Spec) -> str:
+    d = s.d
+    fr = d["frame"]
+    o = ['"""The RoboBK wire protocol constants.',
+         "",
+         "Generated by ``scripts/gen_protocol.py`` from ``protocol/robobk-protocol.yaml``;"
+         " do not edit.",
+         '"""', "", "from enum import IntEnum, IntFlag", ""]
+    for key, val in (("PROTOCOL_VERSION", d["version"]), ("BAUD", d["baud"]),
+                     ("WATCHDOG_MS", d["watchdog_ms"]), ("AXES", d["axes"]),
+                     ("STEP_TICK_HZ", d["step_tick_hz"]), ("SEGMENT_TICKS", d["segment_ticks"]),
+                     ("MOVE_QUEUE", d["move_queue"]), ("SYNC", fr["sync"]),
+                     ("MIN_LEN", fr["min_len"]), ("MAX_LEN", fr["max_len"]),
+                     ("CRC_POLY", fr["crc_poly"]), ("CRC_INIT", fr["crc_init"]),
+                     ("INTERBYTE_TIMEOUT_MS", fr["interbyte_timeout_ms"])):
+        o.append(f"{key} = {val!r}")
+    o.append("")
+
+    def enum(cls, base, items):
+        o.extend(["", f"class {cls}({base}):"])
+        for n, c in items:
+            o.append(f"    {n} = {c:#04x}")
+        o.append("")
+
+    enum("Command", "IntEnum", [(n, v["code"]) for n, v in d["commands"].items()])
+    enum("Reply", "IntEnum", [(n, v["code"]) for n, v in d["replies"].items()])
+    enum("Event", "IntEnum", [(n, v["code"]) for n, v in d["events"].items()])
+    enum("Error", "IntEnum", list(d["errors"].items()))
+    enum("State", "IntEnum", list(d["states"].items()))
+    enum("Alarm", "IntEnum", list(d["alarms"].items()))
+    enum("Flag", "IntFlag", list(d["flags"].items()))
+    enum("Config", "IntEnum", [(n, v["code"]) for n, v in d["config"].items()])
+
+    def table(name, items):
+        o.append(f"{name} = {{")
+        for k, v in items:
+            o.append(f"    {k}: {v!r},")
+        o.append("}")
+
+    o.append("")
+    table("ARGS_FORMAT", [(f"Command.{n}", s.fmt(v["args"])) for n, v in d["commands"].items()])
+    table("ARGS_FIELDS", [(f"Command.{n}", tuple(f[0] for f in v["args"]))
+                          for n, v in d["commands"].items()])
+    table("REPLY_FORMAT", [(f"Command.{n}", s.fmt(v["reply"]))
+                           for n, v in d["commands"].items()])
+    table("REPLY_FIELDS", [(f"Command.{n}", tuple(f[0] for f in v["reply"]))
+                           for n, v in d["commands"].items()])
+    table("IDEMPOTENT", [(f"Command.{n}", bool(v["idempotent"]))
+                         for n, v in d["commands"].items()])
+    table("EVENT_FORMAT", [(f"Event.{n}", s.fmt(v["fields"])) for n, v in d["events"].items()])
+    table("EVENT_FIELDS", [(f"Event.{n}", tuple(f[0] for f in v["fields"]))
+                           for n, v in d["events"].items()])
+    table("CONFIG_RANGE", [(f"Config.{n}", (v["min"], v["max"]))
+                           for n, v in d["config"].items()])
+    table("CONFIG_DEFAULT", [(f"Config.{n}", tuple(v["default"]))
+                             for n, v in d["config"].items()])
+    o.append("")
+    return "\n".join(o)
+
+
+def outputs(spec: Spec | None = None) -> dict[Path, str]:
+    """Map of generated file -> the text the source produces."""
+    spec = spec or load_spec()
+    return {HEADER: render_header(spec), MODULE: render_module(spec)}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="fail if the generated files drifted")
+    args = ap.parse_args(argv)
+    try:
+        outs = outputs()
+    except NetFileError as exc:
+        print(f"gen_protocol: error: {exc}", file=sys.stderr)
+        return 2
+    stale = []
+    for path, text in outs.items():
+        old = path.read_text(encoding="utf-8") if path.exists() else None
+        if old != text:
+            stale.append(path)
+            if not args.check:
+                path.write_text(text, encoding="utf-8")
+    if args.check and stale:
+        for p in stale:
+            print(f"gen_protocol: {p.relative_to(ROOT)} is out of date; "
+                  "run scripts/gen_protocol.py", file=sys.stderr)
+        return 1
+    for p in stale:
+        print(f"wrote {p.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
