@@ -173,12 +173,12 @@
     </inertial>
     <visual>
       <origin xyz="0 -0.005 -0.012" rpy="0 0 0"/>
-      <geometry><box size="0.032 0.032 0.024"/></geometry>
+      <geometry><box size="0.022 0.032 0.024"/></geometry>
       <material name="dark"/>
     </visual>
     <collision name="camera_collision">
       <origin xyz="0 -0.005 -0.012" rpy="0 0 0"/>
-      <geometry><box size="0.032 0.032 0.024"/></geometry>
+      <geometry><box size="0.022 0.032 0.024"/></geometry>
     </collision>
   </link>
   <joint name="Joint_camera" type="fixed">

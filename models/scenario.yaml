@@ -1,0 +1,31 @@
+# The feeding scenario: which files make the world, where the arm feeds, what the checks
+# demand.  Read by robobk.scenario.load_scenario into the typed Scenario dataclass; file
+# paths are relative to this file.  Lengths in millimetres, angles in degrees.
+arm: arm.yaml                 # DH table, limits, drives
+urdf: robobk.urdf             # the arm for Drake
+scene: scene.dmd.yaml         # Drake model directives: arm, table, bowl, person (positions)
+poses: poses.yaml             # named poses
+
+# Named frames of the scene that poses and checks refer to (model::frame in the directives).
+frames:
+  bowl: bowl::food_surface
+  mouth: person::mouth
+  tool: robobk::Link_tool
+
+feeding:
+  stand_off_mm: 30.0          # spoon centre this far in front of the mouth point when feeding
+  approach_mm: 80.0           # straight-line approach from this far out, spoon level
+  approach_direction: [-1.0, 0.0, 0.0]   # from the mouth towards the waiting spoon (world)
+  pitch_deg: 0.0              # spoon level on the approach
+  elbow: up
+  linear_speed_mm_s: 30.0     # reduced speed near the face
+  linear_accel_mm_s2: 60.0
+  speed_scale: 0.5            # fraction of the steppers' joint speed/accel for free moves
+
+checks:
+  fk_configurations: 10000    # DH vs Drake FK agreement
+  fk_tolerance_mm: 2.5        # the tool's lateral offset is 1.68 mm by construction
+  collision_clearance_mm: 1.0 # smallest allowed distance between non-adjacent geometries
+  trajectory_samples: 60      # collision/torque samples per move
+  workspace_margin_mm: 15.0   # bowl and mouth must be this far inside the reach
+  payload_N: 0.1              # spoon + food weight for the torque margins along trajectories
