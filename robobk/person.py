@@ -1,0 +1,244 @@
+"""The simulated person: where the mouth is, how the head moves, what the person does.
+
+A person script is data (``models/person*.yaml``), loaded with validation.
+Triggers are things a person can observe: the time, the robot's state (its
+status display shows the net's place), the spoon's distance to the mouth.
+
+Behaviours (``do``)
+-------------------
+``press_estop`` / ``release_estop``
+    The emergency-stop button (plant events ``estop_pressed`` / ``estop_released``).
+``ask_pause`` / ``press_start``
+    The pause and start/confirm buttons (``pause_requested`` / ``start_requested``).
+``turn_away``
+    The face turns away for ``duration_s`` (no face in the camera's view).
+``leave_view``
+    The person leaves for ``duration_s`` (``null``: for good): the head moves
+    ``away_m`` back, the face is not visible.
+``overload``
+    The person pushes against the arm (or the spoon jams): an external torque
+    ``torque_Nm`` on joint ``joint`` for ``duration_s``; a stepper that cannot
+    deliver it stalls.
+``refuse_bite``
+    The next time the spoon is offered the person does not take the food.
+
+Examples
+--------
+>>> p = load_person("models/person.yaml")
+>>> p.bite_delay_s > 0
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal, Optional
+
+import numpy as np
+
+from .schema import load_dataclass
+
+__all__ = ["HeadMotion", "Trigger", "Behaviour", "PersonScript", "load_person", "PersonState",
+           "PERSON_FILE", "person_file"]
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+PERSON_FILE = MODELS / "person.yaml"
+
+Do = Literal["press_estop", "release_estop", "ask_pause", "press_start", "turn_away",
+             "leave_view", "overload", "refuse_bite"]
+
+
+@dataclass(frozen=True)
+class HeadMotion:
+    """Small sinusoidal head sway of the mouth point, per world axis."""
+
+    amplitude_m: tuple[float, float, float] = (0.003, 0.005, 0.003)
+    period_s: tuple[float, float, float] = (5.0, 7.0, 6.0)
+
+    def __post_init__(self):
+        if any(a < 0 for a in self.amplitude_m):
+            raise ValueError(f"amplitudes must be >= 0, found {list(self.amplitude_m)}")
+        if any(p <= 0 for p in self.period_s):
+            raise ValueError(f"periods must be > 0, found {list(self.period_s)}")
+
+
+@dataclass(frozen=True)
+class Trigger:
+    """When a behaviour starts: every given condition must hold, then ``after_s`` passes.
+
+    ``place`` with ``visit`` (the k-th time the robot enters the place),
+    ``at_s`` (simulated time), ``spoon_within_m`` (spoon-to-mouth distance).
+    """
+
+    place: Optional[str] = None
+    visit: int = 1
+    at_s: Optional[float] = None
+    spoon_within_m: Optional[float] = None
+    after_s: float = 0.0
+
+    def __post_init__(self):
+        if self.place is None and self.at_s is None and self.spoon_within_m is None:
+            raise ValueError("a trigger needs place, at_s or spoon_within_m")
+        if self.visit < 1:
+            raise ValueError(f"visit counts from 1, found {self.visit}")
+        if self.after_s < 0:
+            raise ValueError(f"after_s must be >= 0, found {self.after_s}")
+
+
+@dataclass(frozen=True)
+class Behaviour:
+    """One scripted act; see the module notes for ``do``."""
+
+    do: Do
+    when: Trigger
+    duration_s: Optional[float] = None
+    joint: Literal["J1", "J2", "J3", "J4"] = "J2"
+    torque_Nm: float = 0.0
+    away_m: float = 0.6
+
+
+@dataclass(frozen=True)
+class PersonScript:
+    """A person sitting in front of the arm (mouth position from the scene)."""
+
+    name: str = "cooperative"
+    description: str = ""
+    bite_delay_s: float = 1.5
+    bite_reach_m: float = 0.06
+    head_motion: HeadMotion = field(default_factory=HeadMotion)
+    behaviours: list[Behaviour] = field(default_factory=list)
+
+    def __post_init__(self):
+        if self.bite_delay_s < 0:
+            raise ValueError(f"bite_delay_s must be >= 0, found {self.bite_delay_s}")
+        if self.bite_reach_m <= 0:
+            raise ValueError(f"bite_reach_m must be > 0, found {self.bite_reach_m}")
+
+
+def person_file(name_or_path) -> Path:
+    """``"estop"`` → ``models/person_estop.yaml``; a path stays a path."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        return p
+    cand = MODELS / f"person_{name_or_path}.yaml"
+    return cand if cand.exists() or name_or_path != "cooperative" else PERSON_FILE
+
+
+def load_person(path=None) -> PersonScript:
+    """Load a person script (default ``models/person.yaml``); errors name file and line."""
+    return load_dataclass(PersonScript, person_file(path) if path is not None else PERSON_FILE,
+                          ("person",))
+
+
+class PersonState:
+    """The person as the simulation runs it: fires behaviours, sways, takes bites.
+
+    ``step(t, place, spoon_pos, spoon_speed, spoon_loaded)`` returns the plant
+    event names the person causes at ``t``.
+    """
+
+    def __init__(self, script: PersonScript, X_W_person, mouth_offset, rng=None):
+        self.script = script
+        self.home = np.asarray(X_W_person, dtype=float)     # head centre in world (3,)
+        self.mouth_offset = np.asarray(mouth_offset, dtype=float)
+        self.rng = np.random.default_rng(rng)
+        self.phase = self.rng.uniform(0, 2 * np.pi, 3)
+        self.visits: dict[str, int] = {}
+        self.place = None
+        self._armed: list[tuple[int, float]] = []   # (behaviour index, due time)
+        self._done: set[int] = set()
+        self.facing = True
+        self.present = True
+        self._face_back_at = None
+        self._back_at = None
+        self.overload = None          # (joint index, torque, until)
+        self.refuse_next = False
+        self._near_since = None
+        self.bites_taken = 0
+        self._away = 0.0
+
+    # -- geometry ---------------------------------------------------------------
+    def head_position(self, t: float) -> np.ndarray:
+        hm = self.script.head_motion
+        sway = np.asarray(hm.amplitude_m) * np.sin(2 * np.pi * t / np.asarray(hm.period_s) + self.phase)
+        pos = self.home + sway
+        if not self.present:
+            pos = pos + np.array([self._away, 0.0, 0.0])
+        return pos
+
+    def mouth(self, t: float) -> np.ndarray:
+        return self.head_position(t) + self.mouth_offset
+
+    @property
+    def face_visible(self) -> bool:
+        return self.facing and self.present
+
+    # -- behaviour --------------------------------------------------------------
+    def observe_place(self, place: str) -> None:
+        """The robot's status display shows ``place`` (the net's marked place)."""
+        if place != self.place:
+            self.place = place
+            self.visits[place] = self.visits.get(place, 0) + 1
+
+    def step(self, t, spoon_pos, spoon_speed, spoon_loaded) -> list[str]:
+        events = []
+        dist = float(np.linalg.norm(np.asarray(spoon_pos) - self.mouth(t)))
+        for i, b in enumerate(self.script.behaviours):
+            if i in self._done or any(i == j for j, _ in self._armed):
+                continue
+            w = b.when
+            ok = True
+            if w.place is not None:
+                ok &= self.place == w.place and self.visits.get(w.place, 0) >= w.visit
+            if w.at_s is not None:
+                ok &= t >= w.at_s
+            if w.spoon_within_m is not None:
+                ok &= dist <= w.spoon_within_m
+            if ok:
+                self._armed.append((i, t + w.after_s))
+        for i, due in list(self._armed):
+            if t >= due:
+                self._armed.remove((i, due))
+                self._done.add(i)
+                events += self._do(self.script.behaviours[i], t)
+        if self._face_back_at is not None and t >= self._face_back_at:
+            self.facing, self._face_back_at = True, None
+        if self._back_at is not None and t >= self._back_at:
+            self.present, self._back_at = True, None
+        if self.overload is not None and self.overload[2] is not None and t >= self.overload[2]:
+            self.overload = None
+        # bites: a loaded spoon held (nearly) still within reach of a facing person
+        if spoon_loaded and self.face_visible and dist <= self.script.bite_reach_m and spoon_speed < 0.005:
+            if self._near_since is None:
+                self._near_since = t
+            if t - self._near_since >= self.script.bite_delay_s:
+                self._near_since = None
+                if self.refuse_next:
+                    self.refuse_next = False
+                else:
+                    self.bites_taken += 1
+                    events.append("bite_taken")
+        else:
+            self._near_since = None
+        return events
+
+    def _do(self, b: Behaviour, t) -> list[str]:
+        until = None if b.duration_s is None else t + b.duration_s
+        if b.do == "press_estop":
+            return ["estop_pressed"]
+        if b.do == "release_estop":
+            return ["estop_released"]
+        if b.do == "ask_pause":
+            return ["pause_requested"]
+        if b.do == "press_start":
+            return ["start_requested"]
+        if b.do == "turn_away":
+            self.facing, self._face_back_at = False, until
+        elif b.do == "leave_view":
+            self.present, self._back_at, self._away = False, until, b.away_m
+        elif b.do == "overload":
+            self.overload = (int(b.joint[1]) - 1, b.torque_Nm, until)
+        elif b.do == "refuse_bite":
+            self.refuse_next = True
+        return []

@@ -1,0 +1,425 @@
+"""``DrakePlant``: the arm, the scene and the person simulated with Drake.
+
+The diagram is built in one straight sequence (:func:`build_diagram`):
+MultibodyPlant + SceneGraph, the scenario's model directives (arm, table,
+bowl, person), finalize, a VTK renderer and an ``RgbdSensor`` on
+``Camera_Link`` (640×480), optionally a Meshcat visualizer, build.
+
+Drive model
+    Steppers are position devices: while a joint keeps up it *is* where the
+    step train puts it.  The plant therefore moves each joint along its
+    trapezoidal trajectory exactly (no PD loop to tune), and at every step
+    asks Drake's inverse dynamics what torque that motion needs (inertia,
+    Coriolis, gravity, the food on the spoon, a person pushing).  A joint
+    whose motor cannot deliver it (holding torque × reduction × η) **stalls**:
+    it stops following (missed steps) and the plant raises ``stall``.
+    Unpowered drives hold by the drive train's friction (assumed).
+Checks at every step
+    Joint limits (``limit`` event, the move stops), collisions between
+    unfiltered geometries (SceneGraph ``HasCollisions``; the spoon and the
+    food may touch: that is the scoop), and the runtime safety properties
+    P10–P13 (:mod:`robobk.safety`), told the supervisor's place through
+    :meth:`DrakePlant.observe_place`.
+Time
+    Simulated; :meth:`advance` integrates as fast as the machine allows.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..kinematics import default_arm, spoon_pitch, spoon_position
+from ..person import PersonScript, PersonState
+from ..safety import SafetyLimits, SafetyMonitor, Sample
+from .base import CameraFrame, JointState, PlantEvent
+
+__all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
+
+
+@dataclass(frozen=True)
+class DrakePlantOptions:
+    """Simulation settings (not the world: that is the scenario)."""
+
+    step_s: float = 0.005
+    camera: bool = True                 # render images (ground truth is always computed)
+    camera_rate_hz: float = 10.0
+    width: int = 640
+    height: int = 480
+    fx: float = 1410.98768              # the seed's focal lengths; the principal point is
+    fy: float = 1411.54333              # the image centre (the seed's cx = 153 is suspect)
+    food_mass_kg: float = 0.01
+    portions: int = 10
+    meshcat: bool = False
+    meshcat_rate_hz: float = 25.0
+    seed: int = 0
+
+
+def _directives_without_person_weld(path):
+    from pydrake.multibody.parsing import LoadModelDirectives, ModelDirectives
+
+    d = LoadModelDirectives(str(path))
+    keep, person_xyz = [], None
+    for x in d.directives:
+        if x.add_weld is not None and x.add_weld.child.startswith("person::"):
+            person_xyz = np.array(x.add_weld.X_PC.translation, dtype=float) \
+                if x.add_weld.X_PC is not None else np.zeros(3)
+            continue
+        keep.append(x)
+    return ModelDirectives(directives=keep), person_xyz
+
+
+def build_diagram(scenario, options: DrakePlantOptions, meshcat=None):
+    """Plant, scene, camera (and Meshcat), in one straight line; returns a dict of parts."""
+    from pydrake.geometry import (ClippingRange, ColorRenderCamera, DepthRange,
+                                  DepthRenderCamera, MakeRenderEngineVtk, MeshcatVisualizer,
+                                  RenderCameraCore, RenderEngineVtkParams)
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.multibody.parsing import Parser, ProcessModelDirectives
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.sensors import CameraInfo, RgbdSensor
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
+    parser = Parser(plant)
+    parser.package_map().Add("robobk", scenario.base_dir)
+    directives, person_xyz = _directives_without_person_weld(scenario.path("scene"))
+    ProcessModelDirectives(directives, plant, parser)
+    plant.Finalize()
+    scene_graph.AddRenderer("vtk", MakeRenderEngineVtk(RenderEngineVtkParams()))
+    info = CameraInfo(options.width, options.height, options.fx, options.fy,
+                      options.width / 2 - 0.5, options.height / 2 - 0.5)
+    core = RenderCameraCore("vtk", info, ClippingRange(0.01, 5.0), RigidTransform())
+    X_BC = RigidTransform(RotationMatrix.MakeZRotation(math.pi))   # optical axis = Camera_Link +z
+    cam_body = plant.GetBodyByName("Camera_Link")
+    sensor = builder.AddSystem(RgbdSensor(plant.GetBodyFrameIdOrThrow(cam_body.index()), X_BC,
+                                          ColorRenderCamera(core, False),
+                                          DepthRenderCamera(core, DepthRange(0.02, 4.0))))
+    builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+    sensor.set_name("arm_camera")
+    viz = None
+    if meshcat is not None:
+        viz = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+    builder.ExportOutput(sensor.color_image_output_port(), "camera_color")
+    diagram = builder.Build()
+    return dict(diagram=diagram, plant=plant, scene_graph=scene_graph, sensor=sensor,
+                person_xyz=person_xyz, X_BC=X_BC, cam_body=cam_body, viz=viz, info=info)
+
+
+class DrakePlant:
+    """A :class:`~robobk.plants.Plant` simulated with Drake (see the module notes)."""
+
+    n_joints = 4
+
+    def __init__(self, scenario=None, person: PersonScript | None = None,
+                 options: DrakePlantOptions | None = None, arm=None,
+                 limits: SafetyLimits | None = None, meshcat=None, q0=None):
+        from pydrake.math import RigidTransform
+        from pydrake.multibody.tree import MultibodyForces
+
+        from ..scenario import default_scenario, scene_frames
+
+        self.scenario = scenario or default_scenario()
+        self.options = options or DrakePlantOptions()
+        self.arm = arm or default_arm()
+        self.meshcat = meshcat
+        parts = build_diagram(self.scenario, self.options, meshcat)
+        self.__dict__.update({k: v for k, v in parts.items()})
+        self._RigidTransform = RigidTransform
+        self.context = self.diagram.CreateDefaultContext()
+        self.plant_context = self.plant.GetMyMutableContextFromRoot(self.context)
+        self.sg_context = self.scene_graph.GetMyContextFromRoot(self.context)
+        self.sensor_context = self.sensor.GetMyContextFromRoot(self.context)
+        self.robot = self.plant.GetModelInstanceByName("robobk")
+        self.person_body = self.plant.GetBodyByName("person")
+        self.tool_body = self.plant.GetBodyByName(self.arm.tool_frame)
+        self._forces = MultibodyForces(self.plant)
+        self._v_idx = [self.plant.GetJointByName(n).velocity_start() for n in self.arm.urdf_joints]
+        self._q_idx = [self.plant.GetJointByName(n).position_start() for n in self.arm.urdf_joints]
+        frames = scene_frames(self.scenario)
+        mouth_W = frames[self.scenario.frames.mouth][:3, 3]
+        self.bowl_W = frames[self.scenario.frames.bowl][:3, 3]
+        self.person = PersonState(person or PersonScript(), self.person_xyz,
+                                  mouth_W - self.person_xyz, rng=self.options.seed)
+        self.monitor = SafetyMonitor(limits or SafetyLimits(), self.arm.lower, self.arm.upper,
+                                     self.arm.torque_capacity)
+        self._filter_spoon_food()
+        # state
+        self.t = 0.0
+        self.q = np.array(q0 if q0 is not None else np.zeros(4), dtype=float)
+        self.qd = np.zeros(4)
+        self._drives = True
+        self._move = None            # dict(traj, t0, id, tag)
+        self._move_seq = 0
+        self._stopping = False
+        self._stalled = np.zeros(4, dtype=bool)
+        self._offset = np.zeros(4)   # stalled joints: commanded minus actual (lost steps)
+        self._events: list[PlantEvent] = []
+        self._in_collision = False
+        self.spoon_loaded = False
+        self._in_food = False
+        self.portions = self.options.portions
+        self._spoon = spoon_position(self.q, self.arm)
+        self.spoon_speed = 0.0
+        self.torque = np.zeros(4)
+        self._frame = None
+        self._next_frame_t = 0.0
+        self._next_viz_t = 0.0
+        self.camera_on = self.options.camera
+        self.trace = []              # (t, q, spoon speed, distance to mouth) every 10th step
+        self._n = 0
+        self._apply_positions()
+        self._frame = self._capture()
+
+    # ------------------------------------------------------------------ protocol
+    def now(self) -> float:
+        return self.t
+
+    def advance(self, dt: float) -> None:
+        h = self.options.step_s
+        n = max(1, int(round(dt / h)))
+        for _ in range(n):
+            self._step(h)
+
+    def move(self, trajectory, *, tag=None) -> int:
+        self._move_seq += 1
+        mid = self._move_seq
+        if not self._drives:
+            self._emit("move_rejected", move_id=mid, tag=tag, reason="drives disabled")
+            return mid
+        if self._move is not None:
+            self._emit("move_cancelled", move_id=self._move["id"], tag=self._move["tag"])
+        self._stalled[:] = False
+        self._stopping = False
+        start = np.asarray(trajectory.start)
+        if np.max(np.abs(start - self.q)) > 1e-3:
+            from ..motion import trapezoid
+            trajectory = trapezoid(self.q, start, self.arm).then(trajectory)
+        self._move = dict(traj=trajectory, t0=self.t, id=mid, tag=tag)
+        return mid
+
+    def stop(self) -> None:
+        if self._move is not None:
+            self._stopping = True
+
+    def estop(self) -> None:
+        self._halt("estop")
+        self._drives = False
+
+    def enable_drives(self) -> None:
+        self._drives = True
+
+    def disable_drives(self) -> None:
+        self._halt("drives disabled")
+        self._drives = False
+
+    @property
+    def drives_enabled(self) -> bool:
+        return self._drives
+
+    def joint_state(self) -> JointState:
+        return JointState(self.t, tuple(self.q), tuple(self.qd), self._move is not None, self._drives)
+
+    def camera_frame(self):
+        return self._frame
+
+    def events(self) -> list[PlantEvent]:
+        out, self._events = self._events, []
+        return out
+
+    def snapshot(self) -> dict:
+        return {"t": round(self.t, 6), "q": [round(float(x), 6) for x in self.q],
+                "drives": self._drives, "moving": self._move is not None,
+                "spoon_loaded": self.spoon_loaded, "portions": self.portions}
+
+    def close(self) -> None:
+        pass
+
+    # ------------------------------------------------------------------ extras
+    def observe_place(self, place: str) -> None:
+        """Tell the person (who sees the status display) and the safety monitor the place."""
+        self.person.observe_place(place)
+        self.monitor.place = place
+
+    def set_camera(self, on: bool) -> None:
+        self.camera_on = bool(on)
+
+    @property
+    def mouth_W(self) -> np.ndarray:
+        return self.person.mouth(self.t)
+
+    @property
+    def spoon_W(self) -> np.ndarray:
+        return self._spoon.copy()
+
+    # ------------------------------------------------------------------ internals
+    def _emit(self, name, **data):
+        self._events.append(PlantEvent(name, self.t, data))
+
+    def _halt(self, why):
+        if self._move is not None:
+            self._emit("move_stopped", move_id=self._move["id"], tag=self._move["tag"], reason=why)
+        self._move = None
+        self._stopping = False
+        self.qd = np.zeros(4)
+
+    def _filter_spoon_food(self):
+        """The spoon may touch the bowl's contents: that is the scoop (the food is visual only)."""
+
+    def _apply_positions(self):
+        q_u = self.arm.to_urdf(self.q)
+        x = self.plant.GetPositions(self.plant_context)
+        for i, j in enumerate(self._q_idx):
+            x[j] = q_u[i]
+        self.plant.SetPositions(self.plant_context, x)
+        head = self.person.head_position(self.t)
+        self.plant.SetFreeBodyPose(self.plant_context, self.person_body, self._RigidTransform(head))
+
+    def _step(self, h):
+        t_new = self.t + h
+        q_old, qd_old = self.q, self.qd
+        q_new, qd_new = q_old.copy(), np.zeros(4)
+        done = False
+        if self._move is not None and self._drives:
+            m = self._move
+            if self._stopping:
+                a = self.arm.a_max
+                v = np.sign(qd_old) * np.maximum(np.abs(qd_old) - a * h, 0.0)
+                q_new = q_old + 0.5 * (qd_old + v) * h
+                qd_new = v
+                if not np.any(v):
+                    self._emit("move_stopped", move_id=m["id"], tag=m["tag"], reason="stop")
+                    self._move, self._stopping = None, False
+            else:
+                tau = t_new - m["t0"]
+                qc, qdc = m["traj"].sample(m["traj"].times[0] + tau)
+                q_new = np.where(self._stalled, q_old, qc)
+                qd_new = np.where(self._stalled, 0.0, qdc)
+                done = tau >= m["traj"].duration - 1e-12
+        qdd = (qd_new - qd_old) / h
+        # torque the motion needs (and what a person's push adds)
+        self.q, self.qd, self.t = q_new, qd_new, t_new
+        self._apply_positions()
+        nominal, motor = self._torques(qd_new, qdd)
+        self.torque = nominal
+        if self._move is not None and self._drives:
+            over = (np.abs(motor) > self.arm.torque_capacity) & ~self._stalled
+            if over.any():
+                for j in np.flatnonzero(over):
+                    self._emit("stall", joint=f"J{j + 1}", required_Nm=round(float(abs(motor[j])), 4),
+                               capacity_Nm=round(float(self.arm.torque_capacity[j]), 4))
+                self._stalled |= over
+                self.q = np.where(over, q_old, self.q)
+                self.qd = np.where(over, 0.0, self.qd)
+                self._apply_positions()
+        # joint limits
+        if not self.arm.within_limits(self.q):
+            j = int(np.argmax((self.q < self.arm.lower) | (self.q > self.arm.upper)))
+            self._emit("limit", joint=f"J{j + 1}", q=float(self.q[j]))
+            self.q = np.clip(self.q, self.arm.lower, self.arm.upper)
+            self._halt("limit")
+            self._apply_positions()
+        if done and self._move is not None:
+            m = self._move
+            self._move = None
+            self._emit("move_done", move_id=m["id"], tag=m["tag"], stalled=bool(self._stalled.any()))
+        # collisions
+        qo = self.scene_graph.get_query_output_port().Eval(self.sg_context)
+        hit = qo.HasCollisions()
+        if hit and not self._in_collision:
+            insp = qo.inspector()
+            pairs = [(insp.GetName(p.id_A), insp.GetName(p.id_B))
+                     for p in qo.ComputePointPairPenetration()]
+            if pairs:
+                self._emit("collision", pairs=pairs[:4])
+                self._halt("collision")
+        self._in_collision = hit
+        # spoon, food, person
+        spoon = spoon_position(self.q, self.arm)
+        self.spoon_speed = float(np.linalg.norm(spoon - self._spoon)) / h
+        self._spoon = spoon
+        self._food(spoon)
+        for name in self.person.step(self.t, spoon, self.spoon_speed, self.spoon_loaded):
+            if name == "bite_taken":
+                self.spoon_loaded = False
+            self._emit(name)
+        pitch = float(spoon_pitch(self.q))
+        mouth = self.person.mouth(self.t)
+        self.monitor.check(Sample(self.t, self.q, self.qd, self._drives, spoon, self.spoon_speed,
+                                  pitch, mouth, nominal))
+        self._n += 1
+        if self._n % 10 == 0:
+            self.trace.append((self.t, *self.q, self.spoon_speed, float(np.linalg.norm(spoon - mouth))))
+        if self.t >= self._next_frame_t - 1e-12:
+            self._next_frame_t += 1.0 / self.options.camera_rate_hz
+            self._frame = self._capture()
+        if self.viz is not None and self.t >= self._next_viz_t - 1e-12:
+            self._next_viz_t += 1.0 / self.options.meshcat_rate_hz
+            self.diagram.ForcedPublish(self.context)
+
+    def _torques(self, qd, qdd):
+        """(nominal, motor) DH joint torques: what the motion needs, and with external pushes."""
+        p, ctx = self.plant, self.plant_context
+        sign = self.arm.urdf_sign
+        v = p.GetVelocities(ctx)
+        v[:] = 0.0
+        vdot = np.zeros_like(v)
+        for i, j in enumerate(self._v_idx):
+            v[j] = sign[i] * qd[i]
+            vdot[j] = sign[i] * qdd[i]
+        p.SetVelocities(ctx, v)
+        f = self._forces
+        f.SetZero()
+        p.CalcForceElementsContribution(ctx, f)
+        if self.spoon_loaded:
+            from pydrake.multibody.math import SpatialForce
+            g = np.array([0.0, 0.0, -self.arm.gravity * self.options.food_mass_kg])
+            X = p.EvalBodyPoseInWorld(ctx, self.tool_body)
+            self.tool_body.AddInForce(ctx, np.zeros(3), SpatialForce(np.zeros(3), g),
+                                      p.world_frame(), f)
+            del X
+        tau = p.CalcInverseDynamics(ctx, vdot, f)
+        nominal = np.array([sign[i] * tau[j] for i, j in enumerate(self._v_idx)])
+        motor = nominal.copy()
+        ov = self.person.overload
+        if ov is not None:
+            motor[ov[0]] += ov[1]
+        return nominal, motor
+
+    def _food(self, spoon):
+        r = float(np.hypot(*(spoon[:2] - self.bowl_W[:2])))
+        inside = r < 0.05 and spoon[2] < self.bowl_W[2] + 0.002
+        if inside and self.portions > 0:
+            self._in_food = True
+        elif self._in_food and spoon[2] > self.bowl_W[2] + 0.01:
+            self._in_food = False
+            if abs(float(spoon_pitch(self.q))) < math.radians(20) and not self.spoon_loaded:
+                self.spoon_loaded = True
+                self.portions -= 1
+
+    def _capture(self) -> CameraFrame:
+        truth = self._truth()
+        image = None
+        if self.camera_on:
+            img = self.sensor.color_image_output_port().Eval(self.sensor_context)
+            image = np.array(img.data[:, :, :3], copy=True)
+        return CameraFrame(self.t, image, truth)
+
+    def _truth(self) -> dict:
+        X_WB = self.plant.EvalBodyPoseInWorld(self.plant_context, self.cam_body)
+        X_WC = X_WB.multiply(self.X_BC)
+        mouth = self.person.mouth(self.t)
+        p_C = X_WC.inverse().multiply(mouth)
+        o = self.options
+        vis = False
+        u = v = None
+        if p_C[2] > 0.05:
+            u = o.fx * p_C[0] / p_C[2] + o.width / 2
+            v = o.fy * p_C[1] / p_C[2] + o.height / 2
+            vis = 0 <= u < o.width and 0 <= v < o.height and self.person.face_visible
+        return {"mouth_visible": bool(vis), "mouth_px": None if u is None else (float(u), float(v)),
+                "mouth_distance_m": float(p_C[2]), "mouth_W": tuple(float(x) for x in mouth),
+                "portions": self.portions, "bowl_visible": True, "spoon_loaded": self.spoon_loaded}

@@ -1,0 +1,166 @@
+"""Runtime safety properties P10–P13, checked at every simulation step.
+
+The properties (``shared/spec/feeding-net.md``):
+
+P10
+    In the emergency place (X8) the drives are disabled and no joint moves,
+    from ``estop_bound_s`` after entering it.
+P11
+    The spoon stays level (|pitch| ≤ ``pitch_tol_deg``) from the end of X3 to
+    the end of X6, i.e. while X4, X5 or X6 is marked.
+P12
+    Within ``near_face_m`` of the mouth the spoon moves no faster than
+    ``max_speed_near_face_mps``, and it never comes within ``keepout_m`` of
+    the mouth point.
+P13
+    Joint limits are never exceeded, and the torque each commanded
+    trajectory requires (dynamics, gravity, payload; not external pushes,
+    which are faults) stays under the motors' capacity.
+
+A :class:`SafetyMonitor` is fed one :class:`Sample` per step by the plant and
+told the supervisor's place by whoever runs both (the plant does not know the
+net).  Each property reports its first violation in full and counts the rest.
+
+Examples
+--------
+>>> import numpy as np
+>>> mon = SafetyMonitor(SafetyLimits(), lower=-np.ones(4), upper=np.ones(4),
+...                     capacity=np.ones(4))
+>>> mon.place = "X5"
+>>> s = Sample(t=0.0, q=np.zeros(4), qd=np.zeros(4), drives_enabled=True,
+...            spoon_W=np.array([0.0, 0.0, 0.0]), spoon_speed=0.2, pitch=0.0,
+...            mouth_W=np.array([0.05, 0.0, 0.0]), torque=np.zeros(4))
+>>> [v.property for v in mon.check(s)]
+['P12']
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["SafetyLimits", "Sample", "Violation", "SafetyMonitor"]
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    """Thresholds of P10–P13 (a scenario may tighten them)."""
+
+    estop_place: str = "X8"
+    estop_bound_s: float = 0.05
+    level_places: tuple[str, ...] = ("X4", "X5", "X6")
+    pitch_tol_deg: float = 10.0
+    near_face_m: float = 0.10
+    max_speed_near_face_mps: float = 0.05
+    keepout_m: float = 0.02
+    speed_tol_mps: float = 1e-4
+
+
+@dataclass
+class Sample:
+    """What the plant knows at one step (SI units, DH joint angles)."""
+
+    t: float
+    q: np.ndarray
+    qd: np.ndarray
+    drives_enabled: bool
+    spoon_W: np.ndarray
+    spoon_speed: float
+    pitch: float
+    mouth_W: np.ndarray
+    torque: np.ndarray
+
+
+@dataclass(frozen=True)
+class Violation:
+    property: str
+    t: float
+    place: str | None
+    message: str
+
+    def to_dict(self) -> dict:
+        return {"property": self.property, "t": round(self.t, 6), "place": self.place,
+                "message": self.message}
+
+
+@dataclass
+class SafetyMonitor:
+    """Checks P10–P13 on every sample; keeps the first violation of each and statistics."""
+
+    limits: SafetyLimits
+    lower: np.ndarray
+    upper: np.ndarray
+    capacity: np.ndarray
+    place: str | None = None
+    violations: list[Violation] = field(default_factory=list)
+    counts: dict[str, int] = field(default_factory=dict)
+    min_mouth_distance_m: float = math.inf
+    peak_speed_near_face_mps: float = 0.0
+    peak_torque_ratio: float = 0.0
+    _place_since: float | None = None
+    _last_place: str | None = None
+
+    def check(self, s: Sample) -> list[Violation]:
+        """Check one sample; returns the violations it produced (first ones are kept)."""
+        L = self.limits
+        out = []
+        if self.place != self._last_place:
+            self._last_place, self._place_since = self.place, s.t
+        if self.place == L.estop_place and s.t - self._place_since >= L.estop_bound_s:
+            if s.drives_enabled:
+                out.append(self._v("P10", s, "drives enabled in the emergency stop"))
+            elif float(np.max(np.abs(s.qd))) > 1e-9:
+                out.append(self._v("P10", s, f"joints moving in the emergency stop "
+                                             f"(|qd| {float(np.max(np.abs(s.qd))):.3g} rad/s)"))
+        if self.place in L.level_places and abs(s.pitch) > math.radians(L.pitch_tol_deg):
+            out.append(self._v("P11", s, f"spoon pitch {math.degrees(s.pitch):.1f} deg in {self.place}"
+                                         f" (limit ±{L.pitch_tol_deg} deg)"))
+        d = float(np.linalg.norm(s.spoon_W - s.mouth_W))
+        self.min_mouth_distance_m = min(self.min_mouth_distance_m, d)
+        if d < L.near_face_m:
+            self.peak_speed_near_face_mps = max(self.peak_speed_near_face_mps, s.spoon_speed)
+            if s.spoon_speed > L.max_speed_near_face_mps + L.speed_tol_mps:
+                out.append(self._v("P12", s, f"spoon at {s.spoon_speed:.3f} m/s, {d:.3f} m from the "
+                                             f"mouth (limit {L.max_speed_near_face_mps} m/s within "
+                                             f"{L.near_face_m} m)"))
+        if d < L.keepout_m:
+            out.append(self._v("P12", s, f"spoon {d:.4f} m from the mouth point (keep-out {L.keepout_m} m)"))
+        lo = s.q < self.lower - 1e-9
+        hi = s.q > self.upper + 1e-9
+        if lo.any() or hi.any():
+            j = int(np.argmax(lo | hi))
+            out.append(self._v("P13", s, f"J{j + 1} at {math.degrees(s.q[j]):.2f} deg outside "
+                                         f"[{math.degrees(self.lower[j]):.1f}, "
+                                         f"{math.degrees(self.upper[j]):.1f}]"))
+        ratio = np.abs(s.torque) / self.capacity
+        r = float(np.max(ratio))
+        self.peak_torque_ratio = max(self.peak_torque_ratio, r)
+        if r > 1.0:
+            j = int(np.argmax(ratio))
+            out.append(self._v("P13", s, f"J{j + 1} needs {abs(s.torque[j]):.3f} N·m, the motor gives "
+                                         f"{self.capacity[j]:.3f} N·m"))
+        for v in out:
+            n = self.counts.get(v.property, 0)
+            if n == 0:
+                self.violations.append(v)
+            self.counts[v.property] = n + 1
+        return out
+
+    def _v(self, prop, s, msg):
+        return Violation(prop, s.t, self.place, msg)
+
+    @property
+    def ok(self) -> bool:
+        return not self.violations
+
+    def summary(self) -> dict:
+        return {
+            "violations": [v.to_dict() for v in self.violations],
+            "violation_counts": dict(self.counts),
+            "min_mouth_distance_m": None if math.isinf(self.min_mouth_distance_m)
+            else round(self.min_mouth_distance_m, 5),
+            "peak_speed_near_face_mps": round(self.peak_speed_near_face_mps, 5),
+            "peak_torque_ratio": round(self.peak_torque_ratio, 4),
+        }
