@@ -1,0 +1,298 @@
+"""The host end of the serial link to the RoboBK firmware.
+
+:class:`Link` opens any pyserial URL (``/dev/ttyACM0``, ``socket://host:port``, ``loop://``),
+frames commands with sequence numbers, waits for the matching ACK/NAK, retransmits on a
+timeout or a CRC NAK, delivers events to a queue, keeps the firmware's 250 ms watchdog fed
+from a heartbeat thread, and reopens a port that disappeared.
+
+Examples
+--------
+>>> link = Link("loop://", heartbeat=None, handshake=False)   # echoes our own frames
+>>> link.send_raw(encode_frame(1, bytes([Command.PING])))
+>>> link.close()
+"""
+
+from __future__ import annotations
+
+import errno
+import queue
+import random
+import threading
+import time
+
+import serial
+
+from .errors import (CommandRejected, LinkClosed, LinkError, LinkTimeout, PortBusy,
+                     PortNotFound, PortPermission, ProtocolMismatch)
+from .frames import Ack, EventMessage, FrameDecoder, Nak, decode_message, encode_command, encode_frame
+from .protocol_gen import BAUD, IDEMPOTENT, PROTOCOL_VERSION, SYNC, WATCHDOG_MS, Command, Error
+
+__all__ = ["Link", "open_port"]
+
+
+def open_port(url: str, baudrate: int = BAUD, timeout: float = 0.02, exclusive: bool = True):
+    """Open a pyserial port, turning failures into :mod:`robobk.hardware.errors`."""
+    kw = {"baudrate": baudrate, "timeout": timeout}
+    if "://" not in url:
+        kw["exclusive"] = exclusive
+    try:
+        return serial.serial_for_url(url, **kw)
+    except serial.SerialException as exc:
+        text = str(exc)
+        code = getattr(exc, "errno", None)
+        if code == errno.ENOENT or "No such file" in text or "could not open port" in text and "[Errno 2]" in text:
+            raise PortNotFound(f"serial port {url}: expected an existing port, found none "
+                               "(is the board plugged in? `ls /dev/ttyACM* /dev/ttyUSB*`)") from None
+        if code in (errno.EBUSY, errno.EAGAIN) or "exclusively lock" in text or "busy" in text.lower():
+            raise PortBusy(f"serial port {url}: expected a free port, found it held by another "
+                           "program (close the Arduino IDE serial monitor or other robobk runs)") from None
+        if code == errno.EACCES or "Permission denied" in text:
+            raise PortPermission(f"serial port {url}: permission denied (add yourself to the "
+                                 "'dialout' group)") from None
+        raise LinkError(f"serial port {url}: {text}") from None
+    except ValueError as exc:
+        raise LinkError(f"serial port {url}: {exc}") from None
+
+
+class Link:
+    """A framed, acknowledged, watchdog-fed link to the firmware.
+
+    Parameters
+    ----------
+    url : str
+        Any pyserial URL.
+    heartbeat : float or None
+        Seconds between heartbeats (PING when nothing else was sent); ``None`` for none.
+        Defaults to 40 % of the firmware watchdog.
+    timeout : float
+        Seconds to wait for a reply before retransmitting.
+    retries : int
+        Retransmissions before :class:`LinkTimeout`.
+    handshake : bool
+        PING on open and check the protocol version.
+    reconnect : bool
+        Reopen the port when it disappears.
+    """
+
+    def __init__(self, url, heartbeat=WATCHDOG_MS * 0.4e-3, timeout=0.1, retries=5,
+                 handshake=True, reconnect=True, baudrate=BAUD, boot_wait=2.0):
+        self.url = url
+        self.baudrate = baudrate
+        self.timeout = timeout
+        self.retries = retries
+        self.reconnect_enabled = reconnect
+        self.events: queue.Queue[EventMessage] = queue.Queue()
+        self.stats = {"sent": 0, "retransmits": 0, "crc_naks": 0, "reconnects": 0}
+        self._decoder = FrameDecoder()
+        self._seq = random.randrange(256)
+        self._lock = threading.Lock()          # one command on the wire at a time
+        self._cond = threading.Condition()
+        self._replies: dict[int, Ack | Nak] = {}
+        self._crc_nak = False
+        self._closed = False
+        self._last_tx = 0.0
+        self._listeners = []
+        self._port = open_port(url, baudrate)
+        self._reader = threading.Thread(target=self._read_loop, name="robobk-link-rx", daemon=True)
+        self._reader.start()
+        self._hb_stop = threading.Event()
+        self._hb_thread = None
+        if handshake:
+            self.handshake(boot_wait)
+        if heartbeat:
+            self.start_heartbeat(heartbeat)
+
+    # -- lifecycle -------------------------------------------------------------------------
+    def handshake(self, wait: float = 2.0) -> dict:
+        """PING until the firmware answers (a real Uno reboots when the port opens)."""
+        deadline = time.monotonic() + wait
+        while True:
+            try:
+                info = self.command(Command.PING)
+                break
+            except LinkTimeout:
+                if time.monotonic() > deadline:
+                    raise LinkTimeout(f"{self.url}: expected the firmware to answer PING, "
+                                      f"found silence for {wait:.1f} s") from None
+        if info["protocol"] != PROTOCOL_VERSION:
+            raise ProtocolMismatch(f"{self.url}: expected protocol {PROTOCOL_VERSION}, found "
+                                   f"{info['protocol']} (reflash the firmware)")
+        return info
+
+    def close(self):
+        """Stop the heartbeat and the reader and close the port."""
+        self._closed = True
+        self.stop_heartbeat()
+        with self._cond:
+            self._cond.notify_all()
+        try:
+            self._port.close()
+        except Exception:  # noqa: BLE001 - closing a dead port
+            pass
+        if self._reader.is_alive() and threading.current_thread() is not self._reader:
+            self._reader.join(timeout=1.0)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # -- heartbeat ----------------------------------------------------------------------------
+    def start_heartbeat(self, period: float = WATCHDOG_MS * 0.4e-3):
+        """Keep the watchdog fed: PING whenever nothing was sent for ``period`` seconds."""
+        self.stop_heartbeat()
+        self._hb_stop = threading.Event()
+
+        def beat():
+            while not self._hb_stop.wait(period / 2):
+                if time.monotonic() - self._last_tx >= period:
+                    try:
+                        self.command(Command.PING)
+                    except LinkError:
+                        pass
+
+        self._hb_thread = threading.Thread(target=beat, name="robobk-link-hb", daemon=True)
+        self._hb_thread.start()
+
+    def stop_heartbeat(self):
+        """Stop feeding the watchdog (the firmware then stops itself within 250 ms)."""
+        self._hb_stop.set()
+        t = self._hb_thread
+        if t and t.is_alive() and threading.current_thread() is not t:
+            t.join(timeout=1.0)
+        self._hb_thread = None
+
+    # -- events ---------------------------------------------------------------------------------
+    def add_listener(self, fn):
+        """Call ``fn(event)`` from the reader thread for every event."""
+        self._listeners.append(fn)
+
+    def wait_event(self, kind=None, timeout: float = 1.0, where=None) -> EventMessage:
+        """The next event of ``kind`` (any if None) matching ``where``; LinkTimeout if none."""
+        deadline = time.monotonic() + timeout
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                name = kind.name if kind is not None else "any"
+                raise LinkTimeout(f"{self.url}: expected event {name} within {timeout} s, found none")
+            try:
+                ev = self.events.get(timeout=left)
+            except queue.Empty:
+                continue
+            if (kind is None or ev.kind == kind) and (where is None or where(ev)):
+                return ev
+
+    def drain_events(self) -> list[EventMessage]:
+        out = []
+        while True:
+            try:
+                out.append(self.events.get_nowait())
+            except queue.Empty:
+                return out
+
+    # -- commands --------------------------------------------------------------------------------
+    def command(self, cmd: Command, *args: int, check: bool = True) -> dict:
+        """Send ``cmd`` and return its reply fields; NAK raises :class:`CommandRejected`.
+
+        With ``check=False`` a NAK returns ``{"error": Error}`` instead.
+        """
+        cmd = Command(cmd)
+        payload = encode_command(cmd, *args)
+        with self._lock:
+            self._seq = (self._seq + 1) & 0xFF
+            seq = self._seq
+            frame = bytes([SYNC]) + encode_frame(seq, payload)
+            reply = self._exchange(seq, cmd, frame)
+        if isinstance(reply, Nak):
+            if check:
+                raise CommandRejected(cmd, reply.error)
+            return {"error": reply.error}
+        return reply.fields
+
+    def _exchange(self, seq, cmd, frame):
+        for attempt in range(self.retries + 1):
+            if attempt:
+                self.stats["retransmits"] += 1
+            with self._cond:
+                self._replies.pop(seq, None)
+                self._crc_nak = False
+            self.send_raw(frame)
+            deadline = time.monotonic() + self.timeout
+            with self._cond:
+                while True:
+                    r = self._replies.get(seq)
+                    if r is not None and r.command == cmd:
+                        return r
+                    if self._crc_nak or self._closed:
+                        break
+                    left = deadline - time.monotonic()
+                    if left <= 0:
+                        break
+                    self._cond.wait(left)
+                if self._closed:
+                    raise LinkClosed(f"{self.url}: link closed while waiting for {cmd.name}")
+        raise LinkTimeout(f"{self.url}: expected a reply to {cmd.name}, found none after "
+                          f"{self.retries + 1} tries of {self.timeout * 1000:.0f} ms")
+
+    def send_raw(self, data: bytes):
+        """Write bytes as they are (tests use this to send corrupted frames)."""
+        try:
+            self._port.write(data)
+            self._last_tx = time.monotonic()
+            self.stats["sent"] += 1
+        except (serial.SerialException, OSError) as exc:
+            if not self._try_reconnect():
+                raise LinkClosed(f"{self.url}: write failed: {exc}") from None
+
+    # -- reader --------------------------------------------------------------------------------
+    def _read_loop(self):
+        while not self._closed:
+            try:
+                data = self._port.read(256)
+            except (serial.SerialException, OSError, TypeError, AttributeError):
+                if self._closed or not self._try_reconnect():
+                    time.sleep(0.05)
+                continue
+            if not data:
+                continue
+            for seq, payload in self._decoder.feed(data):
+                msg = decode_message(seq, payload)
+                if msg is None:
+                    continue
+                if isinstance(msg, EventMessage):
+                    self.events.put(msg)
+                    for fn in list(self._listeners):
+                        fn(msg)
+                    continue
+                with self._cond:
+                    if isinstance(msg, Nak) and msg.command is None:
+                        if msg.error == Error.CRC:
+                            self.stats["crc_naks"] += 1
+                            self._crc_nak = True
+                    else:
+                        self._replies[msg.seq] = msg
+                    self._cond.notify_all()
+
+    def _try_reconnect(self) -> bool:
+        if not self.reconnect_enabled or self._closed:
+            return False
+        try:
+            self._port.close()
+        except Exception:  # noqa: BLE001
+            pass
+        for _ in range(20):
+            if self._closed:
+                return False
+            try:
+                self._port = open_port(self.url, self.baudrate)
+                self._decoder.reset()
+                self.stats["reconnects"] += 1
+                return True
+            except LinkError:
+                time.sleep(0.1)
+        return False
+
+    @property
+    def idempotent(self):
+        return IDEMPOTENT

@@ -1,0 +1,179 @@
+"""Start and steer the firmware-in-the-loop harness (``firmware/sim``, simavr).
+
+:class:`SimFirmware` builds the firmware ELF and the harness with ``make -C firmware sim``
+when they are missing or stale (make is incremental), starts the harness, and exposes its
+control channel: step counters per axis, the driver enable pin, the abort pin, the limit
+switches, a firmware reset and, with ``clock="manual"``, exact control of simulated time.
+
+Examples
+--------
+>>> with SimFirmware() as sim:                       # doctest: +SKIP
+...     link = Link(sim.port)
+...     link.command(Command.STATUS)["homed"]
+0
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import SimulatorError
+
+__all__ = ["SimFirmware", "SimStatus", "FIRMWARE_DIR", "build_firmware", "F_CPU"]
+
+FIRMWARE_DIR = Path(__file__).resolve().parents[2] / "firmware"
+F_CPU = 16_000_000
+_build_lock = threading.Lock()
+
+
+def build_firmware(target: str = "sim", firmware_dir: Path = FIRMWARE_DIR) -> Path:
+    """Run ``make -C firmware TARGET``; returns the build directory.
+
+    Raises :class:`SimulatorError` (never skips) when make, avr-gcc or simavr are missing.
+    """
+    if not (firmware_dir / "Makefile").exists():
+        raise SimulatorError(f"expected the firmware sources in {firmware_dir}, found none "
+                             "(run from a RoboBK checkout)")
+    for tool, pkg in (("make", "make"), ("avr-g++", "gcc-avr"), ("gcc", "gcc")):
+        if shutil.which(tool) is None:
+            raise SimulatorError(f"expected {tool} on PATH, found none "
+                                 f"(Debian: apt-get install {pkg}; see scripts/system-packages.txt)")
+    with _build_lock:
+        r = subprocess.run(["make", "-s", "-C", str(firmware_dir), target],
+                           capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SimulatorError(f"make -C {firmware_dir} {target} failed:\n{r.stdout}{r.stderr}"
+                             "\n(Debian packages: gcc-avr avr-libc simavr libsimavr-dev "
+                             "libelf-dev pkg-config)")
+    return firmware_dir / "build"
+
+
+@dataclass(frozen=True)
+class SimStatus:
+    """One ``status`` reply of the harness."""
+
+    cycle: int
+    enabled: bool
+    steps: tuple          # pulses per axis (all directions)
+    pos: tuple            # physical position per axis (pulses with direction)
+    limits: tuple         # switch closed per X/Y/Z
+    abort: bool
+    last_step: int        # cycle of the last step pulse of any axis
+    raw: dict
+
+    @property
+    def seconds(self) -> float:
+        return self.cycle / F_CPU
+
+
+class SimFirmware:
+    """The real firmware ELF running in simavr behind a pseudo-terminal.
+
+    Parameters
+    ----------
+    clock : {"realtime", "free", "manual"}
+        Real time (default; what a host link expects), as fast as possible, or only
+        when :meth:`run` is called.
+    limit_at : dict
+        Axis (0..2 or "X"/"Y"/"Z") -> switch position in steps: the switch is closed when
+        the axis is at or beyond it in the direction of its sign.
+    """
+
+    def __init__(self, clock: str = "realtime", speed: float = 1.0, limit_at=None,
+                 firmware_dir: Path = FIRMWARE_DIR):
+        build = build_firmware("sim", firmware_dir)
+        exe, elf = build / "robobk-sim", build / "robobk.elf"
+        args = [str(exe), str(elf), "--clock", clock, "--speed", str(speed)]
+        for ax, v in (limit_at or {}).items():
+            args += ["--limit-at", f"{'XYZ'[ax] if isinstance(ax, int) else ax}={int(v)}"]
+        self._proc = subprocess.Popen(args, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                      stderr=subprocess.DEVNULL, text=True, bufsize=1)
+        self._lock = threading.Lock()
+        first = self._proc.stdout.readline().split()
+        if len(first) != 2 or first[0] != "pty":
+            self.close()
+            raise SimulatorError(f"expected the harness to print its pty, found {first!r}")
+        self.port = first[1]
+
+    # -- control channel ---------------------------------------------------------------------------
+    def ctl(self, line: str) -> dict:
+        """Send one control command; returns the ``key=value`` fields of the reply."""
+        with self._lock:
+            if self._proc.poll() is not None:
+                raise SimulatorError(f"the harness exited with status {self._proc.returncode}")
+            self._proc.stdin.write(line + "\n")
+            self._proc.stdin.flush()
+            reply = self._proc.stdout.readline().split()
+        if not reply or reply[0] != "ok":
+            raise SimulatorError(f"harness command {line!r}: expected ok, found {' '.join(reply)!r}")
+        return dict(kv.split("=", 1) for kv in reply[1:])
+
+    def status(self) -> SimStatus:
+        f = self.ctl("status")
+        ints = lambda s: tuple(int(x) for x in s.split(","))  # noqa: E731
+        return SimStatus(cycle=int(f["cycle"]), enabled=f["en"] == "1", steps=ints(f["steps"]),
+                         pos=ints(f["pos"]), limits=tuple(c == "1" for c in f["lim"]),
+                         abort=f["abort"] == "1", last_step=int(f["last_step"]), raw=f)
+
+    def press_abort(self, pressed: bool = True) -> int:
+        """Drive the A0 abort input (pressed = pulled low); returns the cycle."""
+        return int(self.ctl(f"abort {int(bool(pressed))}")["cycle"])
+
+    def force_limit(self, axis, state):
+        """Force a limit switch closed (True), open (False) or back to the model (None)."""
+        ax = "XYZ"[axis] if isinstance(axis, int) else axis
+        self.ctl(f"limit {ax} {'auto' if state is None else int(bool(state))}")
+
+    def set_limit_at(self, axis, position):
+        ax = "XYZ"[axis] if isinstance(axis, int) else axis
+        self.ctl(f"limit_at {ax} {'none' if position is None else int(position)}")
+
+    def reset(self) -> int:
+        """Reset the MCU (as the reset button or a DTR pulse does)."""
+        return int(self.ctl("reset")["cycle"])
+
+    def run(self, cycles: int) -> int:
+        """Advance simulated time (any clock); returns the cycle afterwards."""
+        return int(self.ctl(f"run {int(cycles)}")["cycle"])
+
+    def inject(self, data: bytes) -> dict:
+        """Queue bytes into UART0 directly (bypassing the pty), for timing measurements."""
+        return self.ctl(f"inject {data.hex()}")
+
+    def close(self):
+        p = self._proc
+        if p.poll() is None:
+            try:
+                p.stdin.write("quit\n")
+                p.stdin.flush()
+                p.wait(timeout=2)
+            except (OSError, ValueError, subprocess.TimeoutExpired):
+                p.kill()
+                p.wait()
+        for s in (p.stdin, p.stdout):
+            try:
+                s.close()
+            except OSError:
+                pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):  # pragma: no cover - safety net
+        try:
+            if self._proc.poll() is None:
+                self._proc.kill()
+        except Exception:  # noqa: BLE001
+            pass
+
+
+def _env_cpu_note() -> str:  # pragma: no cover - diagnostic helper
+    return f"{os.cpu_count()} CPUs"
