@@ -66,16 +66,16 @@ def philosophers(n: int) -> Net:
 def producer_consumer(k: int = 3) -> Net:
     """A producer and a consumer over a buffer of capacity ``k`` (weights, counters).
 
-    The producer puts two items at a time; the buffer is a place with
-    capacity ``k``.  Not safe for ``k >= 2``; bounded by the capacity.
+    The producer puts two items at a time into a buffer of capacity ``k``;
+    the consumer takes one at a time.  Not safe for ``k >= 2``; bounded by the capacity.
     """
-    places = [Place("ready"), Place("buffer", capacity=k), Place("consumed")]
+    places = [Place("ready"), Place("buffer", capacity=k), Place("idle"), Place("busy")]
     trans = [
         Transition("produce", inputs=["ready"], outputs={"ready": 1, "buffer": 2}),
-        Transition("consume", inputs=["buffer"], outputs=["consumed"]),
-        Transition("recycle", inputs=["consumed"]),
+        Transition("consume", inputs=["buffer", "idle"], outputs=["busy"]),
+        Transition("done", inputs=["busy"], outputs=["idle"]),
     ]
-    return Net(f"producer-consumer-{k}", places, trans, initial={"ready": 1})
+    return Net(f"producer-consumer-{k}", places, trans, initial={"ready": 1, "idle": 1})
 
 
 def counter_net() -> Net:

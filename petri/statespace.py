@@ -155,7 +155,8 @@ def explore(net: Net, max_states: int | None = None) -> StateSpace:
     Cost: O(|S| · |T| · |P|) with numpy vector checks per state.  The
     unboundedness test walks the BFS parent chain only when the new marking
     holds more tokens than the smallest marking on its path, so conservative
-    nets never pay for it.
+    nets never pay for it.  Nets with capacities or inhibitor arcs are not
+    monotone, so for them only ``max_states`` ends an infinite exploration.
     """
     ss = StateSpace(net)
     m0 = net.initial_marking
@@ -164,6 +165,8 @@ def explore(net: Net, max_states: int | None = None) -> StateSpace:
     ss.parent.append((-1, -1))
     minsum = [sum(m0)]
     inc_t = np.asarray(net.incidence.T)
+    # Covering an ancestor proves unboundedness only where enabling is monotone.
+    monotone = not (net.has_capacities or net.has_inhibitors)
     queue = deque([0])
     while queue:
         s = queue.popleft()
@@ -181,7 +184,7 @@ def explore(net: Net, max_states: int | None = None) -> StateSpace:
                 ss.parent.append((s, int(t)))
                 total = sum(nm)
                 minsum.append(min(minsum[s], total))
-                if total > minsum[s]:
+                if monotone and total > minsum[s]:
                     _check_pumping(ss, d, net)
                 queue.append(d)
             ss.edges.append((s, int(t), d))
