@@ -39,9 +39,27 @@ def _load(sc: Scenario):
     return plant, handler.records
 
 
+def _file_inertias(path) -> dict:
+    """``{link: (mass, 3x3 inertia about the COM)}`` read from the URDF text itself."""
+    import xml.etree.ElementTree as ET
+
+    out = {}
+    for link in ET.parse(path).getroot().iter("link"):
+        inertial = link.find("inertial")
+        if inertial is None:
+            continue
+        m = float(inertial.find("mass").get("value"))
+        i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
+        out[link.get("name")] = (m, np.array([[i["ixx"], i["ixy"], i["ixz"]],
+                                              [i["ixy"], i["iyy"], i["iyz"]],
+                                              [i["ixz"], i["iyz"], i["izz"]]]))
+    return out
+
+
 def check_urdf(sc: Scenario, arm: Arm) -> list[Check]:
     """All URDF checks; the plant is parsed once, with Drake's warnings collected."""
     from pydrake.math import RigidTransform, RollPitchYaw
+    from pydrake.multibody.tree import RotationalInertia
 
     plant, warnings = _load(sc)
     ctx = plant.CreateDefaultContext()
@@ -50,24 +68,28 @@ def check_urdf(sc: Scenario, arm: Arm) -> list[Check]:
                  f"({len(warnings)} warning(s))", not warnings, len(warnings), 0,
                  {"warnings": warnings})]
 
-    # -- inertias ---------------------------------------------------------
+    # -- inertias, as written in the file (Drake's parser would repair a bad one) --
     bad, rows = [], []
-    for name in ref["bodies"]:
-        body = plant.GetBodyByName(name)
-        M = body.default_spatial_inertia()
-        I_com = M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
-        ev = np.linalg.eigvalsh(0.5 * (I_com + I_com.T))
-        tri = bool(ev[0] + ev[1] >= ev[2] * (1 - 1e-6))
-        ok = bool(M.IsPhysicallyValid()) and bool(np.all(ev > 0)) and tri
-        rows.append({"body": name, "mass": M.get_mass(), "principal": ev.tolist(),
+    for name, (mass, I_file) in _file_inertias(sc.path("urdf")).items():
+        ev = np.linalg.eigvalsh(I_file)
+        tri = bool(ev[0] + ev[1] >= ev[2] * (1 - 1e-9))
+        drake_ok = bool(RotationalInertia(*I_file[[0, 1, 2, 0, 0, 1], [0, 1, 2, 1, 2, 2]])
+                        .CouldBePhysicallyValid())
+        ok = mass > 0 and bool(np.all(ev > 0)) and tri and drake_ok
+        rows.append({"body": name, "mass": mass, "principal": ev.tolist(),
                      "triangle": tri, "valid": ok})
         if not ok:
             bad.append(name)
+    for name in ref["bodies"]:
+        M = plant.GetBodyByName(name).default_spatial_inertia()
+        if not M.IsPhysicallyValid() and name not in bad:
+            bad.append(name)
     out.append(Check("urdf.inertia_valid",
-                     "every link's spatial inertia is physically valid (positive mass, "
+                     "every link's inertia in the URDF is physically valid (positive mass, "
                      "positive-definite inertia about the COM, triangle inequality of the "
-                     f"principal moments): {len(rows) - len(bad)}/{len(rows)} links",
-                     not bad, len(bad), 0, {"links": rows, "invalid": bad}))
+                     f"principal moments; Drake's SpatialInertia accepts it): "
+                     f"{len(rows) - len(bad)}/{len(rows)} links",
+                     not bad and bool(rows), len(bad), 0, {"links": rows, "invalid": bad}))
 
     # -- masses, COMs, joint origins as in the seed ------------------------
     dm = dc = 0.0
