@@ -173,15 +173,16 @@ def trapezoid(q0, q1, arm: Arm | None = None, scale: float = 1.0, t0: float = 0.
         Fraction of each joint's speed and acceleration limit to use
         (the seed's MoveIt ran at 0.1).
     samples : int
-        Extra knots per phase (0 keeps just the four phase boundaries, which
-        the Hermite interpolation of :meth:`JointTrajectory.sample` does not
-        reproduce exactly inside the ramps; use > 0 for dense output).
+        Knots per phase (at least 8).  Any number is exact: each phase is a
+        polynomial of degree ≤ 2, which the cubic Hermite interpolation of
+        :meth:`JointTrajectory.sample` reproduces from the knots' positions
+        and velocities; more knots only give denser stored output.
 
     Returns
     -------
     JointTrajectory
-        Knots at the phase boundaries (plus ``samples`` per phase) carrying
-        the exact positions and velocities of the profile.
+        Knots at the phase boundaries and inside the phases, carrying the
+        exact positions and velocities of the profile.
     """
     arm = default_arm() if arm is None else arm
     q0 = np.asarray(q0, dtype=float).reshape(4)

@@ -161,22 +161,38 @@ def add_scene(plant, scenario: Scenario | None = None, parser=None):
     return ProcessModelDirectives(directives, plant, parser)
 
 
-@lru_cache(maxsize=8)
 def _frame_poses(scenario: Scenario):
+    scene = scenario.path("scene")
+    names = (scenario.frames.bowl, scenario.frames.mouth)
+    stamp = tuple(_mtimes(Path(scenario.base_dir or MODELS_DIR)))
+    return _frame_poses_cached(str(scene), scenario.base_dir, names, stamp)
+
+
+def _mtimes(base: Path):
+    for p in sorted(base.rglob("*")):
+        if p.suffix in (".yaml", ".sdf", ".urdf"):
+            yield (p.name, p.stat().st_mtime_ns)
+
+
+@lru_cache(maxsize=8)
+def _frame_poses_cached(scene: str, base_dir: str, names: tuple, _stamp: tuple):
+    from pydrake.multibody.parsing import (LoadModelDirectives, Parser,
+                                           ProcessModelDirectives)
     from pydrake.multibody.plant import MultibodyPlant
 
     plant = MultibodyPlant(0.0)
-    add_scene(plant, scenario)
+    parser = Parser(plant)
+    parser.package_map().Add("robobk", base_dir or str(MODELS_DIR))
+    ProcessModelDirectives(LoadModelDirectives(scene), plant, parser)
     plant.Finalize()
     ctx = plant.CreateDefaultContext()
     out = {}
-    for name in (scenario.frames.bowl, scenario.frames.mouth):
+    for name in names:
         model, _, frame = name.partition("::")
         try:
             f = plant.GetFrameByName(frame, plant.GetModelInstanceByName(model))
         except RuntimeError:
-            raise DataFileError(str(scenario.path("scene")), None,
-                                f"a frame {name!r} (named in scenario.frames)",
+            raise DataFileError(scene, None, f"a frame {name!r} (named in scenario.frames)",
                                 "no such frame") from None
         out[name] = f.CalcPoseInWorld(ctx).GetAsMatrix4()
     return out

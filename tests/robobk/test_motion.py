@@ -150,3 +150,21 @@ def test_inverse_then_steps_for_a_reachable_target():
     q = inverse([0.25, 0.05, 0.15])
     assert np.allclose(spoon_position(steps_to_angles(angles_to_steps(q))), [0.25, 0.05, 0.15],
                        atol=1e-3)
+
+
+def test_sampling_reproduces_the_analytic_profile_between_knots():
+    from robobk.motion import trapezoid_timing
+
+    q0, q1 = np.zeros(4), np.array([1.0, -0.5, 0.3, 2.0])
+    traj = trapezoid(q0, q1)
+    ta, T = trapezoid_timing(q1 - q0, ARM.v_max, ARM.a_max)
+    t = np.linspace(0, T, 997)
+    q, qd = traj.sample(t)
+    v = (q1 - q0) / (T - ta)
+    a = v / ta
+    # independent evaluation of the three phases
+    qe = np.where((t < ta)[:, None], 0.5 * a * t[:, None] ** 2,
+                  np.where((t > T - ta)[:, None], (q1 - q0) - 0.5 * a * (T - t[:, None]) ** 2,
+                           0.5 * a * ta ** 2 + v * (t[:, None] - ta)))
+    assert np.max(np.abs(q - qe)) < 1e-12
+    assert np.max(np.abs(qd)) <= np.max(np.abs(v)) + 1e-12
