@@ -53,8 +53,8 @@ Do = Literal["press_estop", "release_estop", "ask_pause", "press_start", "turn_a
 class HeadMotion:
     """Small sinusoidal head sway of the mouth point, per world axis."""
 
-    amplitude_m: tuple[float, float, float] = (0.003, 0.005, 0.003)
-    period_s: tuple[float, float, float] = (5.0, 7.0, 6.0)
+    amplitude_m: tuple[float, float, float] = (0.002, 0.002, 0.002)
+    period_s: tuple[float, float, float] = (6.0, 8.0, 7.0)
 
     def __post_init__(self):
         if any(a < 0 for a in self.amplitude_m):

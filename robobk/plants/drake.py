@@ -43,7 +43,7 @@ __all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
 class DrakePlantOptions:
     """Simulation settings (not the world: that is the scenario)."""
 
-    step_s: float = 0.005
+    step_s: float = 0.01
     camera: bool = True                 # render images (ground truth is always computed)
     camera_rate_hz: float = 10.0
     width: int = 640
@@ -159,6 +159,8 @@ class DrakePlant:
         self._offset = np.zeros(4)   # stalled joints: commanded minus actual (lost steps)
         self._events: list[PlantEvent] = []
         self._in_collision = False
+        self._last_check_q = None
+        self._last_check_head = None
         self.spoon_loaded = False
         self._in_food = False
         self.portions = self.options.portions
@@ -327,8 +329,15 @@ class DrakePlant:
             self._move = None
             self._emit("move_done", move_id=m["id"], tag=m["tag"], stalled=bool(self._stalled.any()))
         # collisions
-        qo = self.scene_graph.get_query_output_port().Eval(self.sg_context)
-        hit = qo.HasCollisions()
+        # (a still arm next to a head that swayed less than 1 mm cannot start touching anything)
+        head = self.person.head_position(self.t)
+        if (self._last_check_q is None or np.any(self.q != self._last_check_q)
+                or np.max(np.abs(head - self._last_check_head)) > 1e-3):
+            self._last_check_q, self._last_check_head = self.q.copy(), head
+            qo = self.scene_graph.get_query_output_port().Eval(self.sg_context)
+            hit = qo.HasCollisions()
+        else:
+            hit = self._in_collision
         if hit and not self._in_collision:
             insp = qo.inspector()
             pairs = [(insp.GetName(p.id_A), insp.GetName(p.id_B))
@@ -391,10 +400,10 @@ class DrakePlant:
 
     def _food(self, spoon):
         r = float(np.hypot(*(spoon[:2] - self.bowl_W[:2])))
-        inside = r < 0.05 and spoon[2] < self.bowl_W[2] + 0.002
+        inside = r < 0.05 and spoon[2] < self.bowl_W[2] + 0.012
         if inside and self.portions > 0:
             self._in_food = True
-        elif self._in_food and spoon[2] > self.bowl_W[2] + 0.01:
+        elif self._in_food and spoon[2] > self.bowl_W[2] + 0.03:
             self._in_food = False
             if abs(float(spoon_pitch(self.q))) < math.radians(20) and not self.spoon_loaded:
                 self.spoon_loaded = True

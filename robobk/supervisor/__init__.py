@@ -5,7 +5,7 @@ format, :mod:`.replay` for ``robobk replay`` and :mod:`.actions` for the
 feeding robot's place actions.
 """
 
-from .config import DEFAULT_EVENT_SIGNALS, SupervisorConfig, TimeoutSpec
+from .config import DEFAULT_EVENT_SIGNALS, SUPERVISOR_FILE, SupervisorConfig, TimeoutSpec, load_config
 from .core import Action, ActionContext, BindingError, Supervisor
 from .invariants import broken_invariants, p_invariant_basis
 from .log import JsonlLog, MemoryLog, read_log
@@ -13,7 +13,7 @@ from .queue import Event, EventQueue
 
 __all__ = [
     "Supervisor", "Action", "ActionContext", "BindingError",
-    "SupervisorConfig", "TimeoutSpec", "DEFAULT_EVENT_SIGNALS",
+    "SupervisorConfig", "TimeoutSpec", "DEFAULT_EVENT_SIGNALS", "load_config", "SUPERVISOR_FILE",
     "Event", "EventQueue", "JsonlLog", "MemoryLog", "read_log",
     "p_invariant_basis", "broken_invariants",
 ]

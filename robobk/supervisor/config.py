@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["SupervisorConfig", "TimeoutSpec", "DEFAULT_EVENT_SIGNALS"]
+__all__ = ["SupervisorConfig", "TimeoutSpec", "DEFAULT_EVENT_SIGNALS", "load_config", "SUPERVISOR_FILE"]
 
 #: Plant event name → net signal.  Faults stop the robot (u8); the user's
 #: buttons pause (u10), release the e-stop (u9) and confirm/start (u1).
@@ -81,3 +81,19 @@ class SupervisorConfig:
         object.__setattr__(self, "event_signals", {k: v for k, v in merged.items() if v})
         if not self.period_s > 0:
             raise ValueError(f"period_s must be more than 0, found {self.period_s}")
+
+
+def load_config(path=None) -> SupervisorConfig:
+    """The ``supervisor`` section of ``models/supervisor.yaml`` (or ``path``).
+
+    Raises
+    ------
+    DataFileError
+        Naming file, line, what was expected and what was found.
+    """
+    from ..schema import load_dataclass
+
+    return load_dataclass(SupervisorConfig, path or SUPERVISOR_FILE, ("supervisor",))
+
+
+SUPERVISOR_FILE = __import__("pathlib").Path(__file__).resolve().parents[2] / "models" / "supervisor.yaml"

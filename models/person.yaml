@@ -1,0 +1,13 @@
+# The simulated person (read by robobk.person.load_person).  Where the person sits is the
+# scene's (models/scene.dmd.yaml); this file says how the person behaves.
+# Triggers: place (the robot's state, shown on its status display) and visit (the k-th
+# time), at_s (simulated time), spoon_within_m (spoon to mouth); then after_s delay.
+person:
+  name: cooperative
+  description: takes every bite after a short delay, head swaying a little
+  bite_delay_s: 1.5            # the spoon must be still and within bite_reach_m this long
+  bite_reach_m: 0.06
+  head_motion:
+    amplitude_m: [0.002, 0.002, 0.002]
+    period_s: [6.0, 8.0, 7.0]
+  behaviours: []

@@ -1,0 +1,38 @@
+# How the supervisor runs the feeding net (read by robobk.supervisor.load_config).
+# The net itself (places, transitions, the X1/X4 search timeouts) is models/feeding.net.yaml.
+supervisor:
+  emergency_label: u8          # pre-empts every queued event; forced when an invariant breaks
+  period_s: 0.01               # control period (plant time per supervisor step)
+  check_invariants: true
+  # plant event -> net signal (these are the defaults; "" ignores an event)
+  event_signals:
+    estop_pressed: u8
+    stall: u8
+    limit: u8
+    collision: u8
+    link_lost: u8
+    camera_lost: u8
+    safety_violation: u8
+    pause_requested: u10
+    estop_released: u9
+    start_requested: u1
+  # place timeouts beyond the net's own (place -> seconds, signal)
+  timeouts:
+    X6: {seconds: 30.0, signal: u6}     # the person did not take the bite: retract anyway
+    X10: {seconds: 60.0, signal: u10}   # nobody came back: stop the meal
+
+feeding:
+  ibvs_gain_rad_per_px: 0.0005 # the seed used 0.001 per px; with f = 1411 px that overshoots
+  ibvs_period_s: 0.2
+  centred_px: 20.0             # the seed: error <= 20 px ...
+  centred_hold_s: 3.0          # ... for 3 s
+  sweep_deg: [5.0, -5.0, 15.0, -15.0, 25.0, -25.0, 35.0, -35.0]
+  sweep_dwell_s: 0.6
+  scoop_lift_mm: 45.0
+  scoop_drag_mm: 10.0
+  scoop_retries: 2
+  person_back_s: 1.0
+  picks: [pick_1, pick_2, pick_3]
+  near_face_m: 0.10            # P12: within this distance of the mouth ...
+  near_face_margin_m: 0.02     # (+ margin for the head's sway)
+  near_face_speed_mps: 0.03    # ... every move is slowed so the spoon stays under this speed

@@ -1,0 +1,439 @@
+"""The feeding robot's place actions (what each place of the feeding net does).
+
+Actions use only the :class:`~robobk.plants.Plant` protocol, the detector
+interface of :mod:`robobk.perception`, the kinematics and the named poses,
+so they run the same on the Drake plant and on the firmware.  Parameters are
+data (``models/supervisor.yaml``, key ``feeding``; the feeding geometry comes
+from ``models/scenario.yaml`` and ``models/poses.yaml``).
+
+===========================  ======  ===================================================
+action                       place   what it does, and the signal it offers
+===========================  ======  ===================================================
+``park``                     X0      enable the drives, move home
+``search_food``              X1      look at the bowl (``ready_to_pick``); food seen → ``food_located``
+``move_to_bowl``             X2      dip into the food at this bite's pick pose → ``u2``
+``scoop``                    X3      drag and lift level to ``ready_to_pick``; loaded → ``u3``
+``search_face``              X4      ``detect`` pose, sweep J1 ±5°, ±15°…; IBVS on J1/J2
+                                     (J4 keeps the spoon level); centred ≤ 20 px for 3 s → ``u4``
+``approach_mouth``           X5      to the approach start, then a straight line at reduced speed
+                                     to the stand-off → ``u5``
+``hold_for_bite``            X6      hold still; the person takes the food → ``u6``
+``retract``                  X7      straight back to the approach start; more bites → ``u7``,
+                                     else ``u10``
+``emergency_stop``           X8      halt, drives off (the supervisor also calls ``estop``)
+``hold_for_confirmation``    X9      decelerate and hold
+``wait_for_person``          X10     look at the person; face back and food left → ``u7``
+===========================  ======  ===================================================
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..kinematics import default_arm, inverse, spoon_position
+from ..motion import JointTrajectory, cartesian_line, trapezoid
+from ..perception import locate_face, locate_food
+from .core import Action
+
+__all__ = ["FeedingParams", "Meal", "feeding_actions", "load_feeding_params"]
+
+
+@dataclass(frozen=True)
+class FeedingParams:
+    """Tuning of the feeding actions (``models/supervisor.yaml``, key ``feeding``)."""
+
+    ibvs_gain_rad_per_px: float = 0.0005
+    ibvs_period_s: float = 0.2
+    centred_px: float = 20.0
+    centred_hold_s: float = 3.0
+    sweep_deg: tuple[float, ...] = (5.0, -5.0, 15.0, -15.0, 25.0, -25.0, 35.0, -35.0)
+    sweep_dwell_s: float = 0.6
+    scoop_lift_mm: float = 15.0
+    scoop_drag_mm: float = 15.0
+    scoop_retries: int = 2
+    person_back_s: float = 1.0
+    picks: tuple[str, ...] = ("pick_1", "pick_2", "pick_3")
+    near_face_m: float = 0.10
+    near_face_margin_m: float = 0.02
+    near_face_speed_mps: float = 0.03
+
+    def __post_init__(self):
+        for k in ("ibvs_gain_rad_per_px", "ibvs_period_s", "centred_px", "sweep_dwell_s"):
+            if not getattr(self, k) > 0:
+                raise ValueError(f"{k} must be > 0, found {getattr(self, k)}")
+        if self.centred_hold_s < 0:
+            raise ValueError(f"centred_hold_s must be >= 0, found {self.centred_hold_s}")
+        if not self.picks:
+            raise ValueError("picks must name at least one pose")
+
+
+@dataclass
+class Meal:
+    """What the actions share over a meal."""
+
+    bites: int
+    poses: dict
+    scenario: object
+    params: FeedingParams = field(default_factory=FeedingParams)
+    arm: object = None
+    bites_delivered: int = 0
+    scoops: int = 0
+    face: object = None                   # the last FaceDetection that centred
+    mouth: object = None                  # nominal mouth point (for the speed governor)
+    bite_times: list = field(default_factory=list)
+
+    def __post_init__(self):
+        self.arm = self.arm or default_arm()
+
+    @property
+    def finished(self) -> bool:
+        return self.bites_delivered >= self.bites
+
+    @property
+    def scale(self) -> float:
+        return self.scenario.feeding.speed_scale
+
+    def govern(self, traj: JointTrajectory, samples: int = 400) -> JointTrajectory:
+        """Slow ``traj`` down where the spoon passes near the face.
+
+        Wherever the spoon comes within ``near_face_m`` (+ the margin for the
+        head's sway) of the mouth, time is stretched locally so the spoon's
+        speed stays under ``near_face_speed_mps``; the stretch ramps in and out
+        smoothly (a sliding maximum, then a Hann window), the path is unchanged.
+        """
+        p = self.params
+        if traj.duration <= 0:
+            return traj
+        if self.mouth is None:
+            from ..scenario import mouth_position
+            self.mouth = mouth_position(self.scenario)
+        t = np.linspace(traj.times[0], traj.times[-1], samples)
+        q, qd = traj.sample(t)
+        pos = spoon_position(q, self.arm)
+        speed = np.linalg.norm(np.gradient(pos, t, axis=0), axis=1)
+        near = np.linalg.norm(pos - self.mouth, axis=1) < p.near_face_m + p.near_face_margin_m
+        f = np.ones(samples)
+        f[near] = np.maximum(1.0, speed[near] / p.near_face_speed_mps)
+        if f.max() <= 1.0:
+            return traj
+        w = 31
+        padded = np.pad(f, w // 2, mode="edge")
+        fmax = np.lib.stride_tricks.sliding_window_view(padded, w).max(axis=1)
+        kernel = np.hanning(w + 2)[1:-1]
+        kernel /= kernel.sum()
+        f = np.maximum(f, np.convolve(np.pad(fmax, w // 2, mode="edge"), kernel, mode="valid"))
+        dt = np.diff(t) * 0.5 * (f[:-1] + f[1:])
+        t_new = t[0] + np.concatenate([[0.0], np.cumsum(dt)])
+        return JointTrajectory(t_new, q, qd / f[:, None])
+
+    def near_face(self, q, radius: float = 0.2) -> bool:
+        """Whether the spoon is within ``radius`` of the (nominal) mouth."""
+        if self.mouth is None:
+            from ..scenario import mouth_position
+            self.mouth = mouth_position(self.scenario)
+        return float(np.linalg.norm(spoon_position(q, self.arm) - self.mouth)) < radius
+
+
+def _q(ctx):
+    return np.array(ctx.plant.joint_state().q, dtype=float)
+
+
+class _Moves(Action):
+    """Run a list of trajectory builders one after the other; ``done(ctx)`` at the end."""
+
+    def __init__(self, meal: Meal):
+        self.meal = meal
+        self._mid = None
+        self._queue = []
+
+    def plan(self, ctx) -> list:
+        return []
+
+    def done(self, ctx) -> None:
+        pass
+
+    def start(self, ctx):
+        self._queue = list(self.plan(ctx))
+        self._next(ctx)
+
+    def _next(self, ctx):
+        if not self._queue:
+            self._mid = None
+            self.done(ctx)
+            return
+        build = self._queue.pop(0)
+        traj = build(_q(ctx)) if callable(build) else build
+        self._mid = ctx.plant.move(traj, tag=f"{ctx.place}:{ctx.action_name}")
+
+    def on_plant_event(self, ctx, ev):
+        if self._mid is None or ev.data.get("move_id") != self._mid:
+            return
+        if ev.name == "move_done":
+            self._next(ctx)
+        elif ev.name in ("move_rejected",):
+            self._mid = None
+
+    def cancel(self, ctx):
+        if self._mid is not None:
+            ctx.plant.stop()
+            self._mid = None
+
+    @property
+    def moving(self) -> bool:
+        return self._mid is not None
+
+    def to_pose(self, name):
+        meal = self.meal
+        return lambda q: meal.govern(trapezoid(q, meal.poses[name], meal.arm, meal.scale))
+
+    def to_joints(self, target):
+        meal = self.meal
+        return lambda q: meal.govern(trapezoid(q, target, meal.arm, meal.scale))
+
+
+class Park(_Moves):
+    def start(self, ctx):
+        ctx.plant.enable_drives()
+        super().start(ctx)
+
+    def plan(self, ctx):
+        return [self.to_pose("home")]
+
+
+class SearchFood(_Moves):
+    def plan(self, ctx):
+        self._looking = False
+        via = [self.to_pose("home")] if self.meal.near_face(_q(ctx)) else []
+        return via + [self.to_pose("ready_to_pick")]
+
+    def done(self, ctx):
+        self._looking = True
+
+    def tick(self, ctx):
+        if getattr(self, "_looking", False) and locate_food(ctx.plant.camera_frame()) is not None:
+            self._looking = False
+            ctx.emit("food_located")
+
+
+class MoveToBowl(_Moves):
+    def plan(self, ctx):
+        meal = self.meal
+        pick = meal.params.picks[meal.scoops % len(meal.params.picks)]
+        return [self.to_pose(pick)]
+
+    def done(self, ctx):
+        ctx.emit("u2")
+
+
+class Scoop(_Moves):
+    def plan(self, ctx):
+        self._tries = 0
+        return self._scoop()
+
+    def _scoop(self):
+        meal = self.meal
+        p = meal.params
+
+        def drag(q):
+            pos = spoon_position(q, meal.arm)
+            rp = meal.poses["ready_to_pick"]
+            goal = spoon_position(rp, meal.arm)
+            d = goal[:2] - pos[:2]
+            n = np.linalg.norm(d)
+            step = d / n * p.scoop_drag_mm / 1000.0 if n > 1e-6 else np.zeros(2)
+            target = np.array([pos[0] + step[0], pos[1] + step[1], pos[2] + p.scoop_lift_mm / 1000.0])
+            q1 = inverse(target, 0.0, meal.scenario.feeding.elbow, meal.arm)
+            return trapezoid(q, q1, meal.arm, meal.scale * 0.5)
+
+        return [drag, self.to_pose("ready_to_pick")]
+
+    def done(self, ctx):
+        frame = ctx.plant.camera_frame()
+        loaded = None if frame is None else frame.truth.get("spoon_loaded")
+        if loaded is False and self._tries < self.meal.params.scoop_retries:
+            self._tries += 1
+            self.meal.scoops += 1
+            pick = self.meal.params.picks[self.meal.scoops % len(self.meal.params.picks)]
+            self._queue = [self.to_pose(pick)] + self._scoop()
+            self._next(ctx)
+            return
+        if loaded is False:
+            ctx.emit("u10", reason="nothing on the spoon")
+            return
+        self.meal.scoops += 1
+        ctx.emit("u3")
+
+
+class SearchFace(_Moves):
+    def plan(self, ctx):
+        self._ibvs = False
+        self._centred_since = None
+        self._next_t = 0.0
+        self._sweep = 0
+        self._lost_since = None
+        return [self.to_pose("home"), self.to_pose("detect")]
+
+    def done(self, ctx):
+        if not self._ibvs:
+            self._ibvs = True
+            self._home_q1 = float(self.meal.poses["detect"][0])
+
+    def tick(self, ctx):
+        if not self._ibvs or self.moving or ctx.now() < self._next_t:
+            return
+        p = self.meal.params
+        now = ctx.now()
+        self._next_t = now + p.ibvs_period_s
+        det = locate_face(ctx.plant.camera_frame())
+        q = _q(ctx)
+        if det is None:
+            self._centred_since = None
+            if self._lost_since is None:
+                self._lost_since = now
+            if now - self._lost_since >= p.sweep_dwell_s:
+                self._lost_since = now
+                off = math.radians(p.sweep_deg[self._sweep % len(p.sweep_deg)])
+                self._sweep += 1
+                target = q.copy()
+                target[0] = self._home_q1 + off
+                self._queue = [self.to_joints(target)]
+                self._next(ctx)
+            return
+        self._lost_since = None
+        x_off, y_off = det.offset_px
+        e = math.hypot(x_off, y_off)
+        if e <= p.centred_px:
+            if self._centred_since is None:
+                self._centred_since = now
+            if now - self._centred_since >= p.centred_hold_s - 1e-9:
+                self.meal.face = det
+                self._ibvs = False
+                ctx.emit("u4", offset_px=[x_off, y_off])
+                return
+            if e <= p.centred_px / 2:
+                return          # keep tracking the head's sway, but only when it drifts
+        else:
+            self._centred_since = None
+        k = p.ibvs_gain_rad_per_px
+        target = q.copy()
+        target[0] -= k * x_off
+        target[1] += k * y_off
+        target[3] -= k * y_off          # keep the spoon level
+        target = np.clip(target, self.meal.arm.lower, self.meal.arm.upper)
+        self._queue = [self.to_joints(target)]
+        self._next(ctx)
+
+
+def _feed_points(meal):
+    f = meal.scenario.feeding
+    u = np.asarray(f.approach_direction, dtype=float)
+    u = u / np.linalg.norm(u)
+    mouth = np.asarray(meal.face.position_W, dtype=float)
+    feed = mouth + u * f.stand_off_mm / 1000.0
+    return feed + u * f.approach_mm / 1000.0, feed
+
+
+class ApproachMouth(_Moves):
+    def plan(self, ctx):
+        meal = self.meal
+        f = meal.scenario.feeding
+        start, feed = _feed_points(meal)
+        pitch = math.radians(f.pitch_deg)
+        q_start = inverse(start, pitch, f.elbow, meal.arm)
+        line = cartesian_line(start, feed, pitch, f.elbow, meal.arm, meal.scale,
+                              v_lin=f.linear_speed_mm_s / 1000.0,
+                              a_lin=f.linear_accel_mm_s2 / 1000.0)
+        return [self.to_joints(q_start), line]
+
+    def done(self, ctx):
+        ctx.emit("u5")
+
+
+class HoldForBite(Action):
+    def __init__(self, meal):
+        self.meal = meal
+
+    def on_plant_event(self, ctx, ev):
+        if ev.name == "bite_taken":
+            self.meal.bites_delivered += 1
+            self.meal.bite_times.append(ctx.now())
+            ctx.emit("u6", bite=self.meal.bites_delivered)
+
+
+class Retract(_Moves):
+    def plan(self, ctx):
+        meal = self.meal
+        f = meal.scenario.feeding
+        pos = spoon_position(_q(ctx), meal.arm)
+        start = _feed_points(meal)[0] if meal.face is not None else pos
+        if np.linalg.norm(start - pos) < 1e-4:
+            return []
+        return [cartesian_line(pos, start, math.radians(f.pitch_deg), f.elbow, meal.arm, meal.scale,
+                               v_lin=f.linear_speed_mm_s / 1000.0,
+                               a_lin=f.linear_accel_mm_s2 / 1000.0)]
+
+    def done(self, ctx):
+        ctx.emit("u10" if self.meal.finished else "u7")
+
+
+class EmergencyStop(Action):
+    def start(self, ctx):
+        ctx.plant.estop()
+        ctx.plant.disable_drives()
+
+
+class HoldForConfirmation(Action):
+    def start(self, ctx):
+        ctx.plant.stop()
+
+
+class WaitForPerson(_Moves):
+    def plan(self, ctx):
+        self._since = None
+        self._looking = False
+        return [self.to_pose("detect")]
+
+    def done(self, ctx):
+        self._looking = True
+
+    def tick(self, ctx):
+        if not self._looking:
+            return
+        frame = ctx.plant.camera_frame()
+        ok = locate_face(frame) is not None and locate_food(frame) is not None
+        if not ok:
+            self._since = None
+            return
+        if self._since is None:
+            self._since = ctx.now()
+        if ctx.now() - self._since >= self.meal.params.person_back_s:
+            self._looking = False
+            ctx.emit("u7")
+
+
+def feeding_actions(meal: Meal) -> dict:
+    """Action name → factory, for :class:`~robobk.supervisor.Supervisor`."""
+    classes = {
+        "park": Park, "search_food": SearchFood, "move_to_bowl": MoveToBowl, "scoop": Scoop,
+        "search_face": SearchFace, "approach_mouth": ApproachMouth, "hold_for_bite": HoldForBite,
+        "retract": Retract, "emergency_stop": EmergencyStop,
+        "hold_for_confirmation": HoldForConfirmation, "wait_for_person": WaitForPerson,
+    }
+    out = {}
+    for name, cls in classes.items():
+        if cls in (EmergencyStop, HoldForConfirmation):
+            out[name] = cls
+        else:
+            out[name] = (lambda c: (lambda: c(meal)))(cls)
+    return out
+
+
+def load_feeding_params(path=None) -> FeedingParams:
+    """The ``feeding`` section of ``models/supervisor.yaml`` (or ``path``)."""
+    from ..schema import load_dataclass
+    from .config import SUPERVISOR_FILE
+
+    return load_dataclass(FeedingParams, path or SUPERVISOR_FILE, ("feeding",))
