@@ -70,7 +70,9 @@ def make_plots(data: dict) -> dict[str, str]:
     ax.legend(fontsize=7)
     ax2 = fig.add_subplot(1, 2, 2)
     for k in range(4):
-        ax2.plot(t, np.where(ok, qik[:, k], np.nan), label=f"θ{k + 1}")
+        y = np.where(ok, qik[:, k], np.nan)
+        y[1:][np.abs(np.diff(y)) > np.pi] = np.nan   # break the line at ±π wraps
+        ax2.plot(t, y, label=f"θ{k + 1}")
     ax2.set_xlabel("t (s)")
     ax2.set_ylabel("rad")
     ax2.set_title("IK joint angles (spoon level; gaps: unreachable)")
