@@ -124,9 +124,13 @@ class Arm:
     coupling : tuple (source index, target index, ratio)
     """
 
-    def __init__(self, spec: ArmFile, file: str | None = None):
+    def __init__(self, spec: ArmFile, file: str | None = None, doc=None):
+        def where(*path):
+            line = doc.where(path) if doc is not None else None
+            return line or "key " + ".".join(str(p) for p in path)
+
         if len(spec.joints) != 4:
-            raise DataFileError(file, "key joints", "4 joints", f"{len(spec.joints)} joints")
+            raise DataFileError(file, where("joints"), "4 joints", f"{len(spec.joints)} joints")
         self.spec = spec
         self.file = file
         j = spec.joints
@@ -138,19 +142,21 @@ class Arm:
         self.upper = np.radians([x.limits_deg[1] for x in j])
         for i, x in enumerate(j):
             if not x.limits_deg[0] < x.limits_deg[1]:
-                raise DataFileError(file, f"key joints.{i}.limits_deg",
+                raise DataFileError(file, where("joints", i, "limits_deg"),
                                     "lower < upper", str(list(x.limits_deg)))
             if x.steps.full_steps <= 0 or x.steps.microstepping <= 0 or x.steps.reduction <= 0:
-                raise DataFileError(file, f"key joints.{i}.steps", "positive integers",
+                raise DataFileError(file, where("joints", i, "steps"), "positive integers",
                                     str(x.steps))
             if x.speed.max_steps_per_s <= 0 or x.speed.accel_steps_per_s2 <= 0:
-                raise DataFileError(file, f"key joints.{i}.speed", "positive rates", str(x.speed))
+                raise DataFileError(file, where("joints", i, "speed"), "positive rates",
+                                    str(x.speed))
         if not (abs(self.alpha[0] - math.pi / 2) < 1e-9 and np.allclose(self.alpha[1:], 0)):
-            raise DataFileError(file, "key joints.*.dh.alpha_deg",
+            raise DataFileError(file, where("joints"),
                                 "alpha = (90, 0, 0, 0) (the closed forms assume it)",
                                 str([x.dh.alpha_deg for x in j]))
         if abs(self.a[0]) > 1e-12:
-            raise DataFileError(file, "key joints.0.dh.a_mm", "0", str(j[0].dh.a_mm))
+            raise DataFileError(file, where("joints", 0, "dh"), "a_mm = 0 on J1",
+                                str(j[0].dh.a_mm))
         self.steps_per_rev = np.array(
             [x.steps.full_steps * x.steps.microstepping * x.steps.reduction for x in j],
             dtype=np.int64)
@@ -166,7 +172,7 @@ class Arm:
         try:
             self.coupling = (self.names.index(c.source), self.names.index(c.target), c.ratio)
         except ValueError:
-            raise DataFileError(file, "key coupling", f"joint names among {self.names}",
+            raise DataFileError(file, where("coupling"), f"joint names among {self.names}",
                                 f"{c.source!r} -> {c.target!r}") from None
         self.urdf_base_xyz = np.array(spec.urdf_base.xyz_mm) / 1000.0
         self.urdf_base_yaw = math.radians(spec.urdf_base.yaw_deg)
@@ -204,9 +210,17 @@ def load_arm(path=None) -> Arm:
     DataFileError
         When the file is missing, malformed or inconsistent.
     """
+    from petri.yamlio import load_yaml
+
     path = Path(path) if path is not None else ARM_FILE
-    spec = load_dataclass(ArmFile, path)
-    return Arm(spec, str(path))
+    try:
+        doc = load_yaml(path)
+    except DataFileError:
+        raise
+    except Exception as exc:  # NetFileError of the YAML layer
+        raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+    spec = load_dataclass(ArmFile, doc)
+    return Arm(spec, str(path), doc)
 
 
 @lru_cache(maxsize=1)

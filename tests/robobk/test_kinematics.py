@@ -165,3 +165,26 @@ def test_arm_file_with_three_joints_is_rejected(tmp_path):
     bad.write_text(yaml.safe_dump(data))
     with pytest.raises(DataFileError, match="4 joints"):
         load_arm(bad)
+
+
+def test_inconsistent_limits_are_named_with_line(tmp_path):
+    text = open(ARM.file).read().replace("limits_deg: [-144.0, 144.0]", "limits_deg: [144.0, -144.0]")
+    bad = tmp_path / "arm.yaml"
+    bad.write_text(text)
+    with pytest.raises(DataFileError) as e:
+        load_arm(bad)
+    msg = str(e.value)
+    assert "line 18" in msg and "lower < upper" in msg
+
+
+def test_unknown_coupling_joint_is_rejected(tmp_path):
+    text = open(ARM.file).read().replace("source: J2", "source: J7")
+    bad = tmp_path / "arm.yaml"
+    bad.write_text(text)
+    with pytest.raises(DataFileError, match="J7"):
+        load_arm(bad)
+
+
+def test_missing_arm_file_is_a_data_error(tmp_path):
+    with pytest.raises(DataFileError, match="no such file"):
+        load_arm(tmp_path / "nope.yaml")
