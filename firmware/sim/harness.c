@@ -84,7 +84,11 @@ static void set_input(char port, int bit, int level) {
     e.mask = ext_mask[k];
     e.value = ext_value[k];
     avr_ioctl(avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(port), &e);
-    avr_raise_irq(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(port), bit), (uint32_t)level);
+    avr_irq_t *irq = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(port), bit);
+    /* IRQs filter repeated values; after a reset cleared PINx the pin must be re-driven, so
+     * raise the opposite level first (both in the same cycle: the firmware never sees it) */
+    avr_raise_irq(irq, (uint32_t)!level);
+    avr_raise_irq(irq, (uint32_t)level);
 }
 
 static int limit_closed(int axis) {

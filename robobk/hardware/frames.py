@@ -126,10 +126,11 @@ class Ack:
 
 @dataclass(frozen=True)
 class Nak:
-    """NAK of ``command`` (``None`` for a frame the firmware could not read)."""
+    """NAK of ``command`` (``None`` for a frame the firmware could not read, the raw code
+    for a command the protocol does not define)."""
 
     seq: int
-    command: Command | None
+    command: Command | int | None
     error: Error
 
 
@@ -143,6 +144,7 @@ class EventMessage:
 
 
 Message = Ack | Nak | EventMessage
+_COMMANDS = {int(c) for c in Command}
 
 
 def decode_message(seq: int, payload: bytes) -> Message | None:
@@ -155,7 +157,8 @@ def decode_message(seq: int, payload: bytes) -> Message | None:
             vals = struct.unpack(REPLY_FORMAT[cmd], body[1:])
             return Ack(seq, cmd, dict(zip(REPLY_FIELDS[cmd], vals)))
         if kind == Reply.NAK and len(body) == 2:
-            cmd = Command(body[0]) if body[0] else None
+            code = body[0]
+            cmd = (Command(code) if code in _COMMANDS else code) if code else None
             return Nak(seq, cmd, Error(body[1]))
         ev = Event(kind)
         vals = struct.unpack(EVENT_FORMAT[ev], body)

@@ -1,7 +1,7 @@
 /* command.cpp - see command.h.  One handler per command, looked up in a table. */
 #include "command.h"
 #include "config.h"
-#include "limits.h"
+#include "homing.h"
 #include "motion.h"
 #include "protocol_gen.h"
 #include "safety.h"

@@ -6,7 +6,7 @@
 #include <avr/io.h>
 #include <avr/wdt.h>
 #include "config.h"
-#include "limits.h"
+#include "homing.h"
 #include "motion.h"
 #include "protocol.h"
 #include "protocol_gen.h"

@@ -2,7 +2,7 @@
 #include "safety.h"
 #include <avr/interrupt.h>
 #include <avr/io.h>
-#include "limits.h"
+#include "homing.h"
 #include "motion.h"
 #include "protocol.h"
 #include "protocol_gen.h"

@@ -1,5 +1,5 @@
-/* limits.cpp - see limits.h. */
-#include "limits.h"
+/* homing.cpp - see homing.h. */
+#include "homing.h"
 #include "config.h"
 #include "motion.h"
 #include "protocol.h"

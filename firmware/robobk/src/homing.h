@@ -1,11 +1,11 @@
-/* limits.h - homing against the X/Y/Z limit switches (AVR).
+/* homing.h - limit switches and homing against the X/Y/Z limit switches (AVR).
  *
  * HOME(mask): axes with a switch (HOMING_DIR != 0) seek it at HOMING_SPEED, back off slowly
  * until it opens, take HOME_POSITION there, then move HOMING_PULLOFF steps clear.  An axis
  * without a switch (joint 4, the 28BYJ-48) takes HOME_POSITION where it stands.
  */
-#ifndef ROBOBK_LIMITS_H
-#define ROBOBK_LIMITS_H
+#ifndef ROBOBK_HOMING_H
+#define ROBOBK_HOMING_H
 
 #include <stdint.h>
 

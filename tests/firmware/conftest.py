@@ -1,0 +1,40 @@
+"""Fixtures for the firmware-in-the-loop tests: a fresh simulated Uno per test.
+
+The harness and the ELF are built by ``make -C firmware sim`` when missing; a missing
+avr-gcc or simavr is an error, never a skip.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from fil_helpers import LIMIT_AT, configure_fast, home_all
+
+from robobk.hardware import Link
+from robobk.hardware.sim import SimFirmware
+
+
+
+@pytest.fixture
+def sim():
+    s = SimFirmware(limit_at=LIMIT_AT)
+    yield s
+    s.close()
+
+
+@pytest.fixture
+def link(sim):
+    ln = Link(sim.port)
+    yield ln
+    ln.close()
+
+
+@pytest.fixture
+def ready(sim, link):
+    """Enabled, configured for speed and homed."""
+    configure_fast(link)
+    home_all(link)
+    link.drain_events()
+    return link
+
+

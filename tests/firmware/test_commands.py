@@ -1,0 +1,159 @@
+"""Every command of the protocol against the real firmware in simavr."""
+
+from __future__ import annotations
+
+import struct
+
+import pytest
+
+from robobk.hardware import Alarm, Command, CommandRejected, Config, Error, Event, Flag, State
+from robobk.hardware.frames import encode_frame
+from robobk.hardware.protocol_gen import (ARGS_FORMAT, CONFIG_DEFAULT, MOVE_QUEUE,
+                                          PROTOCOL_VERSION, STEP_TICK_HZ, SYNC)
+
+from fil_helpers import wait_idle
+
+
+def test_ping_reports_protocol_and_tick_rate(link):
+    r = link.command(Command.PING)
+    assert r["protocol"] == PROTOCOL_VERSION
+    assert r["tick_hz"] == STEP_TICK_HZ
+    assert r["firmware"] > 0
+
+
+def test_status_after_boot_is_disabled_unhomed(link):
+    st = link.command(Command.STATUS)
+    assert st["state"] == State.DISABLED
+    assert st["alarm"] == Alarm.NONE
+    assert st["homed"] == 0
+    assert st["queue"] == 0 and st["free"] == MOVE_QUEUE
+    assert not st["flags"] & Flag.ENABLED
+
+
+def test_enable_disable_drive_the_enable_pin(sim, link):
+    link.command(Command.ENABLE)
+    assert sim.status().enabled
+    assert link.command(Command.STATUS)["flags"] & Flag.ENABLED
+    link.command(Command.DISABLE)
+    assert not sim.status().enabled
+    assert link.command(Command.STATUS)["state"] == State.DISABLED
+
+
+def test_config_defaults_round_trip_and_range(link):
+    for param, dflt in CONFIG_DEFAULT.items():
+        for ax in range(4):
+            assert link.command(Command.GET_CONFIG, param, ax)["value"] == dflt[ax]
+    link.command(Command.SET_CONFIG, Config.MAX_SPEED, 2, 1234)
+    assert link.command(Command.GET_CONFIG, Config.MAX_SPEED, 2)["value"] == 1234
+    with pytest.raises(CommandRejected) as e:
+        link.command(Command.SET_CONFIG, Config.MAX_SPEED, 2, 10**7)
+    assert e.value.error == Error.RANGE
+    with pytest.raises(CommandRejected) as e:
+        link.command(Command.GET_CONFIG, Config.ACCEL, 4)
+    assert e.value.error == Error.RANGE
+    with pytest.raises(CommandRejected) as e:
+        link.command(Command.GET_CONFIG, 0, 0)
+    assert e.value.error == Error.RANGE
+
+
+def test_move_refused_until_enabled_and_homed(link):
+    r = link.command(Command.MOVE, 10, 0, 0, 0, 0, check=False)
+    assert r["error"] == Error.DISABLED
+    link.command(Command.ENABLE)
+    r = link.command(Command.MOVE, 10, 0, 0, 0, 0, check=False)
+    assert r["error"] == Error.NOT_HOMED
+
+
+def test_home_move_stop(sim, ready):
+    link = ready
+    st = link.command(Command.STATUS)
+    assert st["homed"] == 0x0F and st["state"] == State.IDLE
+    r = link.command(Command.MOVE, st["pos0"] + 2000, st["pos1"], st["pos2"], 0, 0)
+    assert "id" in r
+    link.command(Command.STOP)   # decelerates: ends short of the target, at rest
+    ev = link.wait_event(Event.MOVE_DONE, timeout=2.0)
+    assert ev.fields["id"] == r["id"]
+    end = wait_idle(link)
+    assert st["pos0"] < end["pos0"] < st["pos0"] + 2000
+    assert end["alarm"] == Alarm.NONE   # STOP is not an alarm
+    assert end["homed"] == 0x0F
+
+
+def test_estop_command_latches_alarm_until_reset(sim, ready):
+    link = ready
+    link.command(Command.ESTOP)
+    ev = link.wait_event(Event.ESTOP, timeout=1.0)
+    assert ev.fields["source"] == Alarm.ESTOP_CMD
+    assert not sim.status().enabled
+    st = link.command(Command.STATUS)
+    assert st["state"] == State.ALARM and st["alarm"] == Alarm.ESTOP_CMD and st["homed"] == 0
+    for cmd, args in ((Command.ENABLE, ()), (Command.HOME, (1,)), (Command.MOVE, (0, 0, 0, 0, 0))):
+        assert link.command(cmd, *args, check=False)["error"] == Error.ALARM
+    link.command(Command.RESET_ALARM)
+    st = link.command(Command.STATUS)
+    assert st["alarm"] == Alarm.NONE and st["homed"] == 0
+    link.command(Command.ENABLE)
+    assert link.command(Command.MOVE, 0, 0, 0, 0, 0, check=False)["error"] == Error.NOT_HOMED
+
+
+def test_unknown_command_and_wrong_length(link):
+    link.drain_events()
+    link.send_raw(bytes([SYNC]) + encode_frame(200, bytes([0x3F])))
+    link.send_raw(bytes([SYNC]) + encode_frame(201, bytes([Command.HOME, 1, 2])))
+    # the replies are NAKs for those seqs: read them through a normal command afterwards
+    assert link.command(Command.PING)["protocol"] == PROTOCOL_VERSION
+    with pytest.raises(ValueError):
+        link.command(Command.HOME)   # the host refuses to encode a wrong argument list
+
+
+def test_nak_codes_for_bad_frames_via_raw(sim):
+    """Read the raw reply bytes: unknown command -> NAK UNKNOWN, bad length -> NAK ARGS."""
+    import os
+    import time
+
+    from robobk.hardware.frames import FrameDecoder, decode_message
+    from robobk.hardware.link import open_port
+
+    port = open_port(sim.port)
+    try:
+        time.sleep(0.05)
+        port.reset_input_buffer()
+        port.write(bytes([SYNC]) + encode_frame(5, bytes([0x3F])))
+        port.write(bytes([SYNC]) + encode_frame(6, bytes([Command.HOME, 1, 2])))
+        port.write(bytes([SYNC]) + encode_frame(7, bytes([Command.PING])))
+        dec, msgs, deadline = FrameDecoder(), [], time.monotonic() + 2
+        while len(msgs) < 3 and time.monotonic() < deadline:
+            for seq, pl in dec.feed(port.read(64)):
+                m = decode_message(seq, pl)
+                if m is not None and not hasattr(m, "kind"):
+                    msgs.append(m)
+        assert [(m.seq, getattr(m, "error", None)) for m in msgs] == [
+            (5, Error.UNKNOWN), (6, Error.ARGS), (7, None)]
+    finally:
+        port.close()
+
+
+def test_queue_full(ready):
+    link = ready
+    st = link.command(Command.STATUS)
+    results = [link.command(Command.MOVE, st["pos0"] + 400 * (k + 1), st["pos1"], st["pos2"], 0,
+                            0, check=False) for k in range(MOVE_QUEUE + 2)]
+    accepted = [r for r in results if "id" in r]
+    # the queue holds MOVE_QUEUE moves besides the one being cut into segments
+    assert len(accepted) == MOVE_QUEUE + 1
+    assert results[-1] == {"error": Error.QUEUE_FULL}
+    assert link.command(Command.STATUS)["free"] == 0
+    link.command(Command.STOP)
+    wait_idle(link)
+
+
+def test_every_command_is_exercised():
+    """Guard: adding a command to the protocol without a test here fails."""
+    import inspect
+    import sys
+
+    src = inspect.getsource(sys.modules[__name__])
+    missing = [c.name for c in Command if f"Command.{c.name}" not in src]
+    assert missing == []
+    assert set(ARGS_FORMAT) == set(Command)
+    assert struct.calcsize(ARGS_FORMAT[Command.MOVE]) == 18

@@ -1,0 +1,108 @@
+"""E-stop pin, ESTOP command, host watchdog and reset, through the real firmware."""
+
+from __future__ import annotations
+
+import time
+
+from robobk.hardware import Alarm, Command, Error, Event, Link, State
+from robobk.hardware.protocol_gen import WATCHDOG_MS
+from robobk.hardware.sim import F_CPU
+
+US = F_CPU // 1_000_000   # cycles per microsecond
+
+
+def _moving(sim, link, steps=3000):
+    link.command(Command.MOVE, steps, steps, steps, steps, 0)
+    t0 = sim.status().steps
+    for _ in range(100):
+        time.sleep(0.01)
+        if sim.status().steps[0] > t0[0] + 20:
+            return
+    raise AssertionError("the move did not start")
+
+
+def _stopped(sim, wait=0.05):
+    a = sim.status()
+    time.sleep(wait)
+    b = sim.status()
+    assert b.steps == a.steps, "steps continued"
+    return b
+
+
+def test_abort_pin_stops_pulses_and_disables_drivers(sim, ready):
+    link = ready
+    _moving(sim, link)
+    cycle = sim.press_abort(True)
+    ev = link.wait_event(Event.ESTOP, timeout=1)
+    assert ev.fields["source"] == Alarm.ESTOP_PIN
+    s = _stopped(sim)
+    assert not s.enabled
+    assert s.last_step - cycle <= 100 * US       # abort pin to last pulse <= 100 us
+    st = link.command(Command.STATUS)
+    assert st["state"] == State.ALARM and st["alarm"] == Alarm.ESTOP_PIN and st["homed"] == 0
+    # the alarm cannot be cleared while the button is held
+    assert link.command(Command.RESET_ALARM, check=False)["error"] == Error.ALARM
+    sim.press_abort(False)
+    link.command(Command.RESET_ALARM)
+    assert link.command(Command.STATUS)["alarm"] == Alarm.NONE
+
+
+def test_estop_command_stops_pulses_within_2ms(sim, ready):
+    link = ready
+    _moving(sim, link)
+    link.command(Command.ESTOP)
+    s = _stopped(sim)
+    assert not s.enabled
+    # rx_last: the cycle the last byte of the last frame (our ESTOP) reached the MCU
+    assert s.last_step - int(s.raw["rx_last"]) <= 2000 * US
+    assert link.wait_event(Event.ESTOP, timeout=1).fields["source"] == Alarm.ESTOP_CMD
+
+
+def test_watchdog_fires_when_the_host_goes_silent(sim, ready):
+    link = ready
+    _moving(sim, link, steps=8000)
+    link.stop_heartbeat()
+    ev = link.wait_event(Event.WATCHDOG, timeout=3)
+    assert ev.kind == Event.WATCHDOG
+    s = _stopped(sim)
+    assert not s.enabled
+    silent_ms = (s.last_step - int(s.raw["rx_last"])) / (F_CPU / 1000)
+    assert WATCHDOG_MS - 1 <= silent_ms <= WATCHDOG_MS + 10
+    link.start_heartbeat()
+    st = link.command(Command.STATUS)
+    assert st["alarm"] == Alarm.WATCHDOG and st["homed"] == 0
+
+
+def test_heartbeat_keeps_the_watchdog_fed(sim, ready):
+    link = ready
+    time.sleep(1.0)   # four watchdog periods with only heartbeats on the wire
+    assert sim.status().enabled
+    st = link.command(Command.STATUS)
+    assert st["alarm"] == Alarm.NONE and st["homed"] == 0x0F
+    assert not [e for e in link.drain_events() if e.kind == Event.WATCHDOG]
+
+
+def test_idle_disabled_firmware_has_no_watchdog_alarm(sim):
+    time.sleep(0.4)   # nobody connected, drivers off: nothing to stop, no alarm
+    with Link(sim.port) as link:
+        assert link.command(Command.STATUS)["alarm"] == Alarm.NONE
+
+
+def test_reset_leaves_position_unknown_until_homed(sim, ready):
+    from fil_helpers import configure_fast, home_all
+
+    link = ready
+    link.command(Command.MOVE, 200, 200, 200, 200, 0)
+    link.wait_event(Event.MOVE_DONE, timeout=3)
+    assert link.command(Command.STATUS)["homed"] == 0x0F
+    sim.reset()
+    boot = link.wait_event(Event.BOOT, timeout=2)
+    assert boot.kind == Event.BOOT
+    st = link.command(Command.STATUS)
+    assert st["homed"] == 0 and st["state"] == State.DISABLED
+    assert not sim.status().enabled
+    link.command(Command.ENABLE)
+    assert link.command(Command.MOVE, 10, 10, 10, 10, 0, check=False)["error"] == Error.NOT_HOMED
+    configure_fast(link)
+    home_all(link)
+    assert link.command(Command.STATUS)["homed"] == 0x0F
