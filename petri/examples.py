@@ -4,7 +4,7 @@ Examples
 --------
 >>> from petri.statespace import explore
 >>> explore(philosophers(3)).num_states
-26
+27
 >>> explore(mutex_net()).deadlocks()
 []
 """

@@ -254,7 +254,16 @@ def dumps_pnml(net: Net) -> str:
     _name(netel, q, net.name)
     if net.description:
         _toolspecific(netel, q, {"description": net.description})
-    page = ET.SubElement(netel, q("page"), id="page0")
+    taken = set(net.place_names) | set(net.transition_names)
+
+    def fresh(stem):
+        ident = stem
+        while ident in taken:
+            ident += "_"
+        taken.add(ident)
+        return ident
+
+    page = ET.SubElement(netel, q("page"), id=fresh("page0"))
     for p in net.places:
         el = ET.SubElement(page, q("place"), id=p.name)
         _name(el, q, p.name)
@@ -290,7 +299,7 @@ def dumps_pnml(net: Net) -> str:
             for p, w in arcs:
                 n += 1
                 src, dst = (t.name, p) if kind == "out" else (p, t.name)
-                a = ET.SubElement(page, q("arc"), id=f"a{n}", source=src, target=dst)
+                a = ET.SubElement(page, q("arc"), id=fresh(f"a{n}"), source=src, target=dst)
                 if w != 1:
                     ins = ET.SubElement(a, q("inscription"))
                     ET.SubElement(ins, q("text")).text = str(w)

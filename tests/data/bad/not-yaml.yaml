@@ -1,0 +1,4 @@
+# expect: line 4 | expected valid YAML
+format: robobk-net/1
+places: [a, b
+  - name: {c
