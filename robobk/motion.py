@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import Unreachable
-from .kinematics import Arm, default_arm, inverse_many, spoon_position
+from .kinematics import Arm, default_arm, inverse_many
 
 __all__ = [
     "JointTrajectory", "trapezoid", "trapezoid_timing", "through_poses", "cartesian_line",
