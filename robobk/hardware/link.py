@@ -25,7 +25,7 @@ import serial
 from .errors import (CommandRejected, LinkClosed, LinkError, LinkTimeout, PortBusy,
                      PortNotFound, PortPermission, ProtocolMismatch)
 from .frames import Ack, EventMessage, FrameDecoder, Nak, decode_message, encode_command, encode_frame
-from .protocol_gen import BAUD, IDEMPOTENT, PROTOCOL_VERSION, SYNC, WATCHDOG_MS, Command, Error
+from .protocol_gen import BAUD, PROTOCOL_VERSION, SYNC, WATCHDOG_MS, Command, Error
 
 __all__ = ["Link", "open_port"]
 
@@ -223,6 +223,7 @@ class Link:
                 while True:
                     r = self._replies.get(seq)
                     if r is not None and r.command == cmd:
+                        self._last_tx = time.monotonic()   # a valid frame fed the watchdog
                         return r
                     if self._crc_nak or self._closed:
                         break
@@ -239,7 +240,6 @@ class Link:
         """Write bytes as they are (tests use this to send corrupted frames)."""
         try:
             self._port.write(data)
-            self._last_tx = time.monotonic()
             self.stats["sent"] += 1
         except (serial.SerialException, OSError) as exc:
             if not self._try_reconnect():
@@ -293,6 +293,3 @@ class Link:
                 time.sleep(0.1)
         return False
 
-    @property
-    def idempotent(self):
-        return IDEMPOTENT
