@@ -62,8 +62,8 @@ def test_ik_round_trip_recovers_the_configuration(qt):
         return
     qi, ok = inverse_many(p, phi, elbow, check_limits=False)
     assert np.allclose(spoon_position(qi), p, atol=1e-9)
-    assert spoon_pitch(qi) == pytest.approx(phi, abs=1e-9) or \
-        abs(((spoon_pitch(qi) - phi + math.pi) % (2 * math.pi)) - math.pi) < 1e-9
+    dphi = spoon_pitch(qi) - phi
+    assert abs(math.atan2(math.sin(dphi), math.cos(dphi))) < 1e-9   # same pitch mod 2π
     assert np.allclose(np.cos(qi), np.cos(q), atol=1e-6)
     assert np.allclose(np.sin(qi), np.sin(q), atol=1e-6)
 
