@@ -148,7 +148,9 @@ def check_drake_loads(sc: Scenario, arm: Arm, poses: dict, tour, approach):
         f"{W} N payload at the spoon, every joint stays within holding torque × reduction × η "
         f"along every trajectory ({len(q)} samples); smallest margin "
         f"{margin[k, j]:.4f} N·m of {cap[j]:.3f} ({arm.names[j]}, "
-        f"{100 * margin[k, j] / cap[j]:.0f} %, in {moves[idx[k]][0]})",
+        f"{100 * margin[k, j] / cap[j]:.0f} %, in {moves[idx[k]][0]}); smallest margin per "
+        f"joint " + ", ".join(f"{n} {m:.4f}" for n, m in zip(arm.names, margin.min(axis=0)))
+        + " N·m",
         bool(np.all(margin >= 0)), float(margin[k, j]), 0.0,
         {"min_margin_Nm": np.min(margin, axis=0).tolist(),
          "max_torque_Nm": np.max(np.abs(tau), axis=0).tolist(), "capacity_Nm": cap.tolist()}),
