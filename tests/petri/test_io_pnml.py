@@ -7,7 +7,7 @@ import pytest
 from petri.io import load_net, loads_pnml
 from petri.statespace import explore
 
-MCC = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "mcc"
+MCC = Path(__file__).resolve().parents[1] / "data" / "mcc"
 MODELS = sorted(p.parent.name for p in MCC.glob("*/model.pnml"))
 
 

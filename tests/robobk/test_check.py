@@ -76,7 +76,7 @@ def test_feeding_net_json(capsys):
 
 
 def test_deadlocks_come_with_shortest_traces(capsys):
-    net = ROOT.parent / "shared" / "data" / "mcc" / "Philosophers-PT-000005" / "model.pnml"
+    net = ROOT / "tests" / "data" / "mcc" / "Philosophers-PT-000005" / "model.pnml"
     code, out, _ = run(capsys, "check", str(net), "--json")
     assert code == 1
     d = json.loads(out)
@@ -87,14 +87,14 @@ def test_deadlocks_come_with_shortest_traces(capsys):
 
 
 def test_text_summary_lists_deadlock_and_trace(capsys):
-    net = ROOT.parent / "shared" / "data" / "mcc" / "Philosophers-PT-000005" / "model.pnml"
+    net = ROOT / "tests" / "data" / "mcc" / "Philosophers-PT-000005" / "model.pnml"
     code, out, _ = run(capsys, "check", str(net))
     assert code == 1
     assert "deadlocks:          2" in out and "reached by:" in out
 
 
 def test_max_states_stops_cleanly(capsys):
-    net = ROOT.parent / "shared" / "data" / "mcc" / "Philosophers-PT-000010" / "model.pnml"
+    net = ROOT / "tests" / "data" / "mcc" / "Philosophers-PT-000010" / "model.pnml"
     code, out, err = run(capsys, "check", str(net), "--max-states", "100")
     assert code == 3
     assert "limit of 100 states" in err and "Traceback" not in err
