@@ -1,0 +1,128 @@
+"""``make bench``: run every area's benchmark and write ``docs/benchmarks.md``.
+
+Each area exposes a function returning a dict of measured figures; when the
+area's module also has ``to_markdown(result) -> str`` that renders its
+section, otherwise the figures are listed as a table.  The page records the
+machine, the command and the date, so figures from different machines are
+never mixed up.  ``--only NAME`` runs one area; ``--quick`` asks each area for
+a shorter run (for a smoke test of the benchmark itself).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import importlib
+import inspect
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+import traceback
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: (name, title, "module:function")
+SECTIONS = [
+    ("petri", "Model checker (state space)", "verification.bench_petri:bench_petri"),
+    ("model", "Arm model (kinematics, Drake checks)", "verification.model.bench:bench_model"),
+    ("sim", "Supervisor and simulated meal", "robobk.bench_sim:bench_sim"),
+    ("firmware", "Firmware (simulated cycles under simavr)", "robobk.hardware.bench:bench_firmware"),
+]
+
+
+def machine() -> dict:
+    cpu = platform.processor() or ""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = ""
+    try:
+        kb = int(Path("/proc/meminfo").read_text().split()[1])
+        mem = f"{kb / 2**20:.1f} GiB"
+    except (OSError, ValueError, IndexError):
+        pass
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                            capture_output=True, text=True).stdout.strip()
+    return {"cpu": cpu, "cores": os.cpu_count(), "memory": mem,
+            "python": platform.python_version(), "os": platform.platform(), "commit": commit}
+
+
+def _call(spec: str, quick: bool):
+    mod_name, fn_name = spec.split(":")
+    mod = importlib.import_module(mod_name)
+    fn = getattr(mod, fn_name)
+    kwargs = {"quick": True} if quick and "quick" in inspect.signature(fn).parameters else {}
+    return mod, fn(**kwargs)
+
+
+def _table(result: dict) -> str:
+    lines = ["| figure | value |", "|---|---|"]
+    for k, v in result.items():
+        if isinstance(v, float):
+            v = f"{v:,.3g}" if abs(v) < 1000 else f"{v:,.0f}"
+        elif isinstance(v, dict):
+            v = ", ".join(f"{a}: {b}" for a, b in v.items())
+        lines.append(f"| {k} | {v} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m verification.bench", description=__doc__)
+    ap.add_argument("--only", action="append", choices=[s[0] for s in SECTIONS])
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "benchmarks.md"))
+    args = ap.parse_args(argv)
+    info = machine()
+    when = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    command = "make bench" if not (args.only or args.quick) else \
+        "python -m verification.bench " + " ".join(sys.argv[1:] if argv is None else argv)
+    parts = [
+        "# Benchmarks",
+        "",
+        f"Written by `{command}` on {when}, commit `{info['commit']}`.",
+        "",
+        f"Machine: {info['cpu']}, {info['cores']} cores, {info['memory']}; Python {info['python']}; "
+        f"{info['os']}.",
+        "",
+        "Figures are measured in this one run; peers named in a section ran in the same run on the "
+        "same machine. Targets come from the issues; a figure that misses its target says so.",
+    ]
+    results = {"machine": info, "date": when, "command": command, "sections": {}}
+    failed = False
+    for name, title, spec in SECTIONS:
+        if args.only and name not in args.only:
+            continue
+        print(f"bench: {title} …", file=sys.stderr, flush=True)
+        t0 = time.perf_counter()
+        try:
+            mod, res = _call(spec, args.quick)
+        except Exception as exc:  # a broken benchmark is reported, the others still run
+            failed = True
+            traceback.print_exc()
+            parts += ["", f"## {title}", "", f"**Did not run**: {type(exc).__name__}: {exc}"]
+            results["sections"][name] = {"error": str(exc)}
+            continue
+        elapsed = time.perf_counter() - t0
+        body = mod.to_markdown(res) if hasattr(mod, "to_markdown") else _table(res)
+        parts += ["", f"## {title}", "", body, "", f"_Section time: {elapsed:.1f} s._"]
+        results["sections"][name] = res
+        print(f"bench: {title}: {elapsed:.1f} s", file=sys.stderr, flush=True)
+    out = Path(args.out)
+    out.write_text("\n".join(parts) + "\n", encoding="utf-8")
+    out.with_suffix(".json").write_text(json.dumps(results, indent=2, default=str) + "\n",
+                                        encoding="utf-8")
+    print(f"bench: wrote {out} and {out.with_suffix('.json')}", file=sys.stderr)
+    print("\n".join(parts))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
