@@ -132,16 +132,10 @@ def _person_pending(person) -> bool:
 
 def _summary(sup, plant, meal, timeline, wall, finished) -> dict:
     mon = plant.monitor.summary()
-    faults = []
     fault_names = {"stall", "limit", "collision", "link_lost", "camera_lost", "estop_pressed"}
-    records = getattr(sup.log, "records", None)
+    faults = [{"t": round(ev.time, 4), "event": ev.name, "data": dict(ev.data)}
+              for ev in sup.plant_events if ev.name in fault_names]
     fired = sup.fired
-    if records is not None:
-        for r in records:
-            if r["kind"] == "plant" and r["name"] in fault_names:
-                faults.append({"t": round(r["t"], 4), "event": r["name"], "data": r["data"]})
-    else:
-        faults = [{"t": round(ev[0], 4), "event": ev[1]} for ev in plant_faults(sup)]
     bt = meal.bite_times
     per_bite = [round(b - a, 3) for a, b in zip([0.0] + bt[:-1], bt)]
     return {
@@ -170,10 +164,3 @@ def _summary(sup, plant, meal, timeline, wall, finished) -> dict:
         "bites_taken_by_person": plant.person.bites_taken,
     }
 
-
-def plant_faults(sup):
-    """Fault events as ``(t, name)`` seen through the rejected/fired event sources."""
-    out = []
-    for name in sup.fired:
-        pass
-    return out

@@ -43,7 +43,7 @@ __all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
 class DrakePlantOptions:
     """Simulation settings (not the world: that is the scenario)."""
 
-    step_s: float = 0.01
+    step_s: float = 0.02
     camera: bool = True                 # render images (ground truth is always computed)
     camera_rate_hz: float = 10.0
     width: int = 640
@@ -55,6 +55,28 @@ class DrakePlantOptions:
     meshcat: bool = False
     meshcat_rate_hz: float = 25.0
     seed: int = 0
+
+
+def _hermite(m, tau):
+    """Cubic Hermite sample of a move's knots at ``tau`` (knot pointer kept in ``m["k"]``)."""
+    T, Q, QD = m["T"], m["Q"], m["QD"]
+    n = T.shape[0]
+    if n == 1 or tau <= 0.0:
+        return Q[0].copy(), np.zeros(4) if n == 1 else QD[0].copy()
+    if tau >= T[-1]:
+        return Q[-1].copy(), np.zeros(4)
+    k = m["k"]
+    while k < n - 2 and T[k + 1] <= tau:
+        k += 1
+    m["k"] = k
+    h = T[k + 1] - T[k]
+    s = (tau - T[k]) / h
+    s2, s3 = s * s, s * s * s
+    p0, p1, m0, m1 = Q[k], Q[k + 1], QD[k] * h, QD[k + 1] * h
+    q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1
+    qd = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1
+          + (3 * s2 - 2 * s) * m1) / h
+    return q, qd
 
 
 def _directives_without_person_weld(path):
@@ -73,6 +95,10 @@ def _directives_without_person_weld(path):
 
 def build_diagram(scenario, options: DrakePlantOptions, meshcat=None):
     """Plant, scene, camera (and Meshcat), in one straight line; returns a dict of parts."""
+    # Software GL (llvmpipe) on a small machine renders faster on one thread than
+    # fighting the simulation for the cores; a user setting wins.
+    import os
+    os.environ.setdefault("LP_NUM_THREADS", "1")
     from pydrake.geometry import (ClippingRange, ColorRenderCamera, DepthRange,
                                   DepthRenderCamera, MakeRenderEngineVtk, MeshcatVisualizer,
                                   RenderCameraCore, RenderEngineVtkParams)
@@ -137,7 +163,7 @@ class DrakePlant:
         self.person_body = self.plant.GetBodyByName("person")
         self.tool_body = self.plant.GetBodyByName(self.arm.tool_frame)
         self._forces = MultibodyForces(self.plant)
-        self._v_idx = [self.plant.GetJointByName(n).velocity_start() for n in self.arm.urdf_joints]
+        self._v_idx = np.array([self.plant.GetJointByName(n).velocity_start() for n in self.arm.urdf_joints])
         self._q_idx = [self.plant.GetJointByName(n).position_start() for n in self.arm.urdf_joints]
         frames = scene_frames(self.scenario)
         mouth_W = frames[self.scenario.frames.mouth][:3, 3]
@@ -159,6 +185,9 @@ class DrakePlant:
         self._offset = np.zeros(4)   # stalled joints: commanded minus actual (lost steps)
         self._events: list[PlantEvent] = []
         self._in_collision = False
+        self._torque_key = None
+        self._nominal = np.zeros(4)
+        self._v_idx_arr = None
         self._last_check_q = None
         self._last_check_head = None
         self.spoon_loaded = False
@@ -200,7 +229,9 @@ class DrakePlant:
         if np.max(np.abs(start - self.q)) > 1e-3:
             from ..motion import trapezoid
             trajectory = trapezoid(self.q, start, self.arm).then(trajectory)
-        self._move = dict(traj=trajectory, t0=self.t, id=mid, tag=tag)
+        self._move = dict(traj=trajectory, t0=self.t, id=mid, tag=tag, k=0,
+                          T=trajectory.times - trajectory.times[0], Q=trajectory.q, QD=trajectory.qd,
+                          duration=trajectory.duration)
         return mid
 
     def stop(self) -> None:
@@ -278,6 +309,7 @@ class DrakePlant:
             x[j] = q_u[i]
         self.plant.SetPositions(self.plant_context, x)
         head = self.person.head_position(self.t)
+        self._head = head
         self.plant.SetFreeBodyPose(self.plant_context, self.person_body, self._RigidTransform(head))
 
     def _step(self, h):
@@ -297,15 +329,26 @@ class DrakePlant:
                     self._move, self._stopping = None, False
             else:
                 tau = t_new - m["t0"]
-                qc, qdc = m["traj"].sample(m["traj"].times[0] + tau)
-                q_new = np.where(self._stalled, q_old, qc)
-                qd_new = np.where(self._stalled, 0.0, qdc)
-                done = tau >= m["traj"].duration - 1e-12
+                qc, qdc = _hermite(m, tau)
+                if self._stalled.any():
+                    qc = np.where(self._stalled, q_old, qc)
+                    qdc = np.where(self._stalled, 0.0, qdc)
+                q_new, qd_new = qc, qdc
+                done = tau >= m["duration"] - 1e-12
         qdd = (qd_new - qd_old) / h
         # torque the motion needs (and what a person's push adds)
         self.q, self.qd, self.t = q_new, qd_new, t_new
         self._apply_positions()
-        nominal, motor = self._torques(qd_new, qdd)
+        key = (q_new.tobytes(), qd_new.tobytes(), qdd.tobytes(), self.spoon_loaded)
+        if key != self._torque_key:
+            self._torque_key = key
+            self._nominal = self._torques(qd_new, qdd)
+        nominal = self._nominal
+        motor = nominal
+        ov = self.person.overload
+        if ov is not None:
+            motor = nominal.copy()
+            motor[ov[0]] += ov[1]
         self.torque = nominal
         if self._move is not None and self._drives:
             over = (np.abs(motor) > self.arm.torque_capacity) & ~self._stalled
@@ -318,7 +361,7 @@ class DrakePlant:
                 self.qd = np.where(over, 0.0, self.qd)
                 self._apply_positions()
         # joint limits
-        if not self.arm.within_limits(self.q):
+        if np.any(self.q < self.arm.lower) or np.any(self.q > self.arm.upper):
             j = int(np.argmax((self.q < self.arm.lower) | (self.q > self.arm.upper)))
             self._emit("limit", joint=f"J{j + 1}", q=float(self.q[j]))
             self.q = np.clip(self.q, self.arm.lower, self.arm.upper)
@@ -330,7 +373,7 @@ class DrakePlant:
             self._emit("move_done", move_id=m["id"], tag=m["tag"], stalled=bool(self._stalled.any()))
         # collisions
         # (a still arm next to a head that swayed less than 1 mm cannot start touching anything)
-        head = self.person.head_position(self.t)
+        head = self._head
         if (self._last_check_q is None or np.any(self.q != self._last_check_q)
                 or np.max(np.abs(head - self._last_check_head)) > 1e-3):
             self._last_check_q, self._last_check_head = self.q.copy(), head
@@ -355,8 +398,8 @@ class DrakePlant:
             if name == "bite_taken":
                 self.spoon_loaded = False
             self._emit(name)
-        pitch = float(spoon_pitch(self.q))
-        mouth = self.person.mouth(self.t)
+        pitch = float(self.q[1] + self.q[2] + self.q[3])
+        mouth = self._head + self.person.mouth_offset
         self.monitor.check(Sample(self.t, self.q, self.qd, self._drives, spoon, self.spoon_speed,
                                   pitch, mouth, nominal))
         self._n += 1
@@ -370,7 +413,7 @@ class DrakePlant:
             self.diagram.ForcedPublish(self.context)
 
     def _torques(self, qd, qdd):
-        """(nominal, motor) DH joint torques: what the motion needs, and with external pushes."""
+        """DH joint torques the motion needs (inertia, Coriolis, gravity, the food on the spoon)."""
         p, ctx = self.plant, self.plant_context
         sign = self.arm.urdf_sign
         v = p.GetVelocities(ctx)
@@ -391,12 +434,7 @@ class DrakePlant:
                                       p.world_frame(), f)
             del X
         tau = p.CalcInverseDynamics(ctx, vdot, f)
-        nominal = np.array([sign[i] * tau[j] for i, j in enumerate(self._v_idx)])
-        motor = nominal.copy()
-        ov = self.person.overload
-        if ov is not None:
-            motor[ov[0]] += ov[1]
-        return nominal, motor
+        return sign * tau[self._v_idx]
 
     def _food(self, spoon):
         r = float(np.hypot(*(spoon[:2] - self.bowl_W[:2])))

@@ -129,6 +129,7 @@ class Supervisor:
         self.halted = False
         self.fired: list[str] = []
         self.rejected: list[dict] = []
+        self.plant_events: list = []
         self.visits: dict[str, int] = {p: 0 for p in net.place_names}
         self._active: dict[str, tuple[Action, ActionContext]] = {}
         self._timers: dict[str, tuple[float, TimeoutSpec]] = {}
@@ -380,6 +381,7 @@ class Supervisor:
             self._time += dt
             events = ()
         for ev in events:
+            self.plant_events.append(ev)
             self.log.write("plant", self.now(), name=ev.name, time=ev.time, data=dict(ev.data))
             sig = self.config.event_signals.get(ev.name)
             if sig:

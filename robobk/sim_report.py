@@ -1,0 +1,92 @@
+"""The HTML summary of a simulated meal: numbers and three plots (matplotlib, embedded PNG).
+
+Plots: the joint angles over time; the spoon's speed against its distance to
+the mouth (with P12's limits drawn); the state timeline of the net.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+
+import numpy as np
+
+__all__ = ["write_html", "figures"]
+
+
+def figures(result) -> dict[str, bytes]:
+    """PNG bytes of the three plots, by name."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tr = np.array(result.plant.trace) if result.plant.trace else np.zeros((0, 7))
+    out = {}
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    for j in range(4):
+        if len(tr):
+            ax.plot(tr[:, 0], np.degrees(tr[:, 1 + j]), label=f"J{j + 1}")
+    ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("DH joint angle (deg)")
+    ax.legend(loc="upper right", ncol=4, fontsize=8)
+    ax.grid(alpha=0.3)
+    out["joints"] = _png(fig)
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    lim = result.plant.monitor.limits
+    if len(tr):
+        ax.scatter(tr[:, 6], tr[:, 5], s=3, alpha=0.5)
+    ax.axvline(lim.near_face_m, color="k", lw=0.8, ls="--", label=f"{lim.near_face_m} m")
+    ax.axvline(lim.keepout_m, color="r", lw=0.8, label=f"keep-out {lim.keepout_m} m")
+    ax.hlines(lim.max_speed_near_face_mps, 0, lim.near_face_m, color="r", lw=1.2,
+              label=f"P12 {lim.max_speed_near_face_mps} m/s")
+    ax.set_xlabel("spoon distance to the mouth (m)")
+    ax.set_ylabel("spoon speed (m/s)")
+    ax.set_xscale("log")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    out["speed"] = _png(fig)
+    fig, ax = plt.subplots(figsize=(8, 2.8))
+    places = list(result.supervisor.net.place_names)
+    tl = result.timeline + [(result.supervisor.now(), result.timeline[-1][1])]
+    ts = [t for t, _ in tl]
+    ys = [places.index(p) if p in places else -1 for _, p in tl]
+    ax.step(ts, ys, where="post")
+    ax.set_yticks(range(len(places)))
+    ax.set_yticklabels(places, fontsize=7)
+    ax.set_xlabel("simulated time (s)")
+    ax.set_title("state of the net", fontsize=9)
+    ax.grid(alpha=0.3)
+    out["timeline"] = _png(fig)
+    return out
+
+
+def _png(fig) -> bytes:
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=90)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def write_html(path, result, summary: dict) -> None:
+    """Write the report to ``path``."""
+    figs = figures(result)
+    rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(json.dumps(v))}</td></tr>"
+                   for k, v in summary.items() if k not in ("trail",))
+    imgs = "".join(f'<h2>{html.escape(n)}</h2><img alt="{n}" src="data:image/png;base64,'
+                   f'{base64.b64encode(b).decode()}">' for n, b in figs.items())
+    verdict = summary.get("safety_verdict", "?")
+    doc = f"""<!doctype html><html><head><meta charset="utf-8"><title>RoboBK simulated meal</title>
+<style>body{{font-family:sans-serif;max-width:900px;margin:auto}} th{{text-align:left;padding-right:1em}}
+td{{font-family:monospace}} .pass{{color:green}} .fail{{color:#b00}}</style></head><body>
+<h1>Simulated meal: <span class="{verdict}">{html.escape(verdict)}</span></h1>
+<p>Trail of the net: {html.escape(' → '.join(summary.get('trail', [])))}</p>
+<table>{rows}</table>{imgs}</body></html>
+"""
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(doc)
