@@ -1,0 +1,373 @@
+"""``SerialPlant``: the :class:`~robobk.plants.Plant` protocol over the RoboBK firmware.
+
+The same class drives the real arm (``SerialPlant("/dev/ttyACM0")``) and the firmware in
+the loop (``SerialPlant("sim")`` starts :class:`~robobk.hardware.sim.SimFirmware`, the
+real ELF in simavr behind a pseudo-terminal).
+
+Mapping
+    Joint angles ↔ motor steps through :func:`robobk.motion.angles_to_steps` and
+    :func:`~robobk.motion.steps_to_angles` (the J2→J3 belt coupling included).  The
+    firmware counts absolute motor steps from its homing switches; ``home_steps`` is the
+    motor position at the switches (``HOME_POSITION``).
+Moves
+    A straight trapezoid at the arm's limits is one firmware MOVE (the firmware's own
+    synchronised trapezoid).  Any other trajectory becomes at most ``max_segments`` MOVEs
+    (absolute targets at evenly spaced knots, each with its own duration), so a governed
+    approach keeps its slow end, at the price of a stop at each knot.  Each MOVE is a synchronised trapezoid that starts and ends at rest; the
+    firmware never exceeds its speed and acceleration limits (a move may end later than
+    the trajectory asked, never sooner).
+Events
+    Firmware events become plant events: MOVE_DONE of the last MOVE → ``move_done``;
+    ESTOP from the pin → ``estop_pressed``; WATCHDOG → ``link_lost``; LIMIT_HIT →
+    ``limit``; FAULT → ``fault``; an unexpected BOOT → ``controller_reset``.  A failing
+    link → ``link_lost``.  Each ends a move in progress with ``move_stopped``.
+Digital twin
+    With ``twin`` (a :class:`~robobk.plants.drake.DrakePlant`), the Drake scene follows
+    the firmware's reported joint positions: the twin's camera frame is this plant's
+    camera frame, its collision and safety checks and its scripted person keep working,
+    and their events are forwarded.  Attributes the protocol does not define
+    (``person``, ``monitor``, ``observe_place``...) are the twin's.
+Recovery
+    After an alarm the firmware refuses to move until RESET_ALARM and HOME:
+    :meth:`enable_drives` does both (the arm drives to its switches and back off).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import PlantFault
+from ..hardware import Alarm, Command, CommandRejected, Config, Event, Link, LinkError, State
+from ..hardware.protocol_gen import MOVE_QUEUE
+from ..kinematics import default_arm
+from ..motion import angles_to_steps, steps_to_angles
+from .base import JointState, PlantEvent
+
+__all__ = ["SerialPlant", "SerialPlantOptions"]
+
+
+@dataclass(frozen=True)
+class SerialPlantOptions:
+    """Host-side settings of the hardware plant (the firmware's config is sent from here)."""
+
+    home_on_start: bool = True
+    home_timeout_s: float = 20.0
+    home_steps: tuple = (0, 0, 0, 0)        # motor steps at the switches (HOME_POSITION)
+    homing_speed: tuple = (400, 400, 400, 0)
+    homing_pulloff: tuple = (40, 40, 40, 0)
+    max_segments: int = 4                   # firmware MOVEs per trajectory (<= MOVE_QUEUE)
+    status_period_s: float = 0.02
+    sim_limit_at: tuple = (-200, -200, -200)  # switch positions of the simulated arm
+
+
+class SerialPlant:
+    """A :class:`~robobk.plants.Plant` on the firmware; see the module notes.
+
+    Parameters
+    ----------
+    port : str
+        A pyserial URL, or ``"sim"`` for the firmware in simavr.
+    arm : robobk.kinematics.Arm, optional
+    options : SerialPlantOptions, optional
+    twin : DrakePlant, optional
+        Digital twin that mirrors the reported positions (camera, collisions, person).
+    """
+
+    n_joints = 4
+
+    def __init__(self, port: str, arm=None, options: SerialPlantOptions | None = None,
+                 twin=None):
+        self.arm = arm or default_arm()
+        self.options = options or SerialPlantOptions()
+        self.twin = twin
+        self.sim = None
+        if port == "sim":
+            from ..hardware.sim import SimFirmware
+
+            self.sim = SimFirmware(limit_at=dict(enumerate(self.options.sim_limit_at)))
+            port = self.sim.port
+        self.port = port
+        self._t0 = time.monotonic()
+        self._events: list[PlantEvent] = []
+        self._fw_events: list = []
+        self._ev_lock = threading.Lock()
+        self._move = None            # dict(id, tag, fw_id, stopping)
+        self._move_seq = 0
+        self._status = None
+        self._q_prev = None
+        self._qd = np.zeros(4)
+        try:
+            self.link = Link(port)
+        except Exception:
+            if self.sim is not None:
+                self.sim.close()
+            raise
+        self.link.add_listener(self._on_fw_event)
+        self._configure()
+        self._poll()
+        if self.options.home_on_start:
+            self.home()
+
+    # ------------------------------------------------------------------ setup
+    def _configure(self):
+        o, arm = self.options, self.arm
+        spr = np.asarray(arm.steps_per_rev, dtype=float)
+        vmax = np.rint(np.asarray(arm.v_max) * spr / (2 * np.pi)).astype(int)
+        amax = np.rint(np.asarray(arm.a_max) * spr / (2 * np.pi)).astype(int)
+        for ax in range(4):
+            self.link.command(Command.SET_CONFIG, Config.MAX_SPEED, ax, max(1, int(vmax[ax])))
+            self.link.command(Command.SET_CONFIG, Config.ACCEL, ax, max(1, int(amax[ax])))
+            self.link.command(Command.SET_CONFIG, Config.HOME_POSITION, ax, int(o.home_steps[ax]))
+            if ax < 3:
+                self.link.command(Command.SET_CONFIG, Config.HOMING_SPEED, ax, int(o.homing_speed[ax]))
+                self.link.command(Command.SET_CONFIG, Config.HOMING_PULLOFF, ax,
+                                  int(o.homing_pulloff[ax]))
+
+    def home(self):
+        """Enable the drives and home every joint (blocking); PlantFault on failure."""
+        st = self._poll()
+        if st["alarm"] != Alarm.NONE:
+            self.link.command(Command.RESET_ALARM)
+        self.link.command(Command.ENABLE)
+        with self._ev_lock:
+            self._fw_events = [e for e in self._fw_events if e.kind != Event.HOMED]
+        self.link.command(Command.HOME, 0x0F)
+        deadline = time.monotonic() + self.options.home_timeout_s
+        while time.monotonic() < deadline:
+            st = self._poll()
+            if st["alarm"] != Alarm.NONE:
+                raise PlantFault(f"homing failed: alarm {Alarm(st['alarm']).name}")
+            if st["homed"] == 0x0F and st["state"] == State.IDLE:
+                self._drop_fw_events(Event.HOMED)
+                return
+            time.sleep(0.02)
+        raise PlantFault(f"homing did not finish within {self.options.home_timeout_s} s")
+
+    # ------------------------------------------------------------------ protocol
+    def now(self) -> float:
+        return time.monotonic() - self._t0
+
+    def advance(self, dt: float) -> None:
+        end = time.monotonic() + dt
+        self._poll()
+        self._pump()
+        if self.twin is not None:
+            self.twin.q = np.array(self._q(), dtype=float)
+            self.twin.qd = self._qd.copy()
+            self.twin.advance(dt)
+            for ev in self.twin.events():
+                if not ev.name.startswith("move_"):
+                    self._emit(ev.name, **dict(ev.data))
+        left = end - time.monotonic()
+        if left > 0:
+            time.sleep(left)
+
+    def move(self, trajectory, *, tag=None) -> int:
+        self._move_seq += 1
+        mid = self._move_seq
+        if not self.drives_enabled:
+            self._emit("move_rejected", move_id=mid, tag=tag, reason="drives disabled")
+            return mid
+        if self._move is not None:
+            self._cancel_current()
+        q = np.asarray(trajectory.q, dtype=float)
+        if not np.all(self.arm.within_limits(q)):
+            self._emit("move_rejected", move_id=mid, tag=tag, reason="joint limit")
+            return mid
+        t = np.asarray(trajectory.times, dtype=float) - float(trajectory.times[0])
+        n = len(t) - 1
+        k = max(1, min(self.options.max_segments, MOVE_QUEUE, n))
+        if n and self._plain_trapezoid(q, t[-1]):
+            k = 1   # the firmware's own synchronised trapezoid is this trajectory
+        idx = sorted({int(round(i * n / k)) for i in range(1, k + 1)}) if n else [0]
+        steps = angles_to_steps(q[idx], self.arm)
+        prev_t = 0.0
+        fw_id = None
+        for j, i in enumerate(idx):
+            ms = int(round(min(65.535, max(0.0, t[i] - prev_t)) * 1000))
+            prev_t = t[i]
+            try:
+                r = self.link.command(Command.MOVE, *(int(s) for s in steps[j]), ms)
+            except CommandRejected as exc:
+                if fw_id is not None:
+                    self.link.command(Command.STOP)
+                self._emit("move_rejected", move_id=mid, tag=tag, reason=exc.error.name.lower())
+                return mid
+            except LinkError as exc:
+                self._emit("link_lost", error=str(exc))
+                self._emit("move_rejected", move_id=mid, tag=tag, reason="link")
+                return mid
+            fw_id = r["id"]
+        self._move = {"id": mid, "tag": tag, "fw_id": fw_id, "stopping": False}
+        return mid
+
+    def stop(self) -> None:
+        if self._move is not None:
+            self._move["stopping"] = True
+        self._safe(Command.STOP)
+
+    def estop(self) -> None:
+        self._safe(Command.ESTOP)
+        self._end_move("move_stopped", reason="estop")
+        self._poll()
+
+    def enable_drives(self) -> None:
+        st = self._poll()
+        if st["alarm"] != Alarm.NONE or st["homed"] != 0x0F:
+            self.home()
+        else:
+            self.link.command(Command.ENABLE)
+        self._poll()
+
+    def disable_drives(self) -> None:
+        self._safe(Command.DISABLE)
+        self._end_move("move_stopped", reason="drives disabled")
+        self._poll()
+
+    @property
+    def drives_enabled(self) -> bool:
+        st = self._status
+        return bool(st and st["flags"] & 1 and st["alarm"] == Alarm.NONE)
+
+    def joint_state(self) -> JointState:
+        st = self._status or self._poll()
+        moving = self._move is not None or st["state"] == State.MOVING
+        return JointState(self.now(), tuple(self._q()), tuple(self._qd), moving,
+                          self.drives_enabled)
+
+    def camera_frame(self):
+        return self.twin.camera_frame() if self.twin is not None else None
+
+    def events(self) -> list[PlantEvent]:
+        self._pump()
+        out, self._events = self._events, []
+        return out
+
+    def snapshot(self) -> dict:
+        st = self._status or {}
+        return {"t": round(self.now(), 4), "q": [round(float(x), 6) for x in self._q()],
+                "steps": [st.get(f"pos{i}") for i in range(4)],
+                "state": State(st["state"]).name if st else None,
+                "alarm": Alarm(st["alarm"]).name if st else None,
+                "homed": st.get("homed"), "drives": self.drives_enabled,
+                "moving": self._move is not None, "port": self.port}
+
+    def close(self) -> None:
+        try:
+            self._safe(Command.DISABLE)
+        finally:
+            self.link.close()
+            if self.sim is not None:
+                self.sim.close()
+            if self.twin is not None:
+                self.twin.close()
+
+    def __getattr__(self, name):
+        # only reached for attributes this class lacks: person, monitor, observe_place...
+        twin = self.__dict__.get("twin")
+        if twin is not None:
+            return getattr(twin, name)
+        raise AttributeError(name)
+
+    # ------------------------------------------------------------------ internals
+    def _plain_trapezoid(self, q, duration) -> bool:
+        """A straight joint-space move no slower than the nominal trapezoid: one MOVE."""
+        from ..motion import trapezoid
+
+        a, b = q[0], q[-1]
+        d = b - a
+        L = float(np.dot(d, d))
+        if L <= 0:
+            return True
+        s = (q - a) @ d / L
+        off = np.abs(q - a - np.outer(s, d)).max()
+        nominal = trapezoid(a, b, self.arm).duration
+        return off < 1e-6 and duration <= 1.05 * nominal + 1e-3
+
+    def _q(self):
+        st = self._status
+        steps = [st[f"pos{i}"] for i in range(4)] if st else [0, 0, 0, 0]
+        return steps_to_angles(np.array(steps), self.arm)
+
+    def _poll(self):
+        try:
+            st = self.link.command(Command.STATUS)
+        except LinkError as exc:
+            self._emit("link_lost", error=str(exc))
+            self._end_move("move_stopped", reason="link lost")
+            if self._status is None:
+                raise
+            return self._status
+        t = time.monotonic()
+        self._status = st
+        q = self._q()
+        if self._q_prev is not None and t > self._q_prev[0]:
+            self._qd = (q - self._q_prev[1]) / (t - self._q_prev[0])
+        self._q_prev = (t, q)
+        return st
+
+    def _safe(self, cmd):
+        try:
+            self.link.command(cmd)
+        except LinkError as exc:
+            self._emit("link_lost", error=str(exc))
+
+    def _emit(self, name, **data):
+        self._events.append(PlantEvent(name, self.now(), data))
+
+    def _end_move(self, name, **data):
+        m, self._move = self._move, None
+        if m is not None:
+            self._emit(name, move_id=m["id"], tag=m["tag"], **data)
+
+    def _cancel_current(self):
+        self._safe(Command.STOP)
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline:
+            st = self._poll()
+            if st["state"] != State.MOVING:
+                break
+            time.sleep(0.01)
+        self._drop_fw_events(Event.MOVE_DONE)
+        self._end_move("move_cancelled")
+
+    def _on_fw_event(self, ev):           # reader thread
+        with self._ev_lock:
+            self._fw_events.append(ev)
+
+    def _drop_fw_events(self, kind):
+        with self._ev_lock:
+            self._fw_events = [e for e in self._fw_events if e.kind != kind]
+
+    def _pump(self):
+        with self._ev_lock:
+            evs, self._fw_events = self._fw_events, []
+        for ev in evs:
+            f = ev.fields
+            if ev.kind == Event.MOVE_DONE:
+                m = self._move
+                if m is not None and f["id"] == m["fw_id"]:
+                    self._end_move("move_stopped" if m["stopping"] else "move_done",
+                                   **({"reason": "stop"} if m["stopping"] else {}))
+            elif ev.kind == Event.ESTOP:
+                if f["source"] == Alarm.ESTOP_PIN:
+                    self._emit("estop_pressed", source="pin")
+                self._end_move("move_stopped", reason="estop")
+            elif ev.kind == Event.WATCHDOG:
+                self._emit("link_lost", source="firmware watchdog")
+                self._end_move("move_stopped", reason="watchdog")
+            elif ev.kind == Event.LIMIT_HIT:
+                joint = int(f["mask"]).bit_length() - 1
+                self._emit("limit", joint=joint, mask=f["mask"])
+                self._end_move("move_stopped", reason="limit switch")
+            elif ev.kind == Event.FAULT:
+                self._emit("fault", code=Alarm(f["code"]).name)
+                self._end_move("move_stopped", reason="fault")
+            elif ev.kind == Event.BOOT:
+                self._emit("controller_reset", cause=f["cause"])
+                self._emit("link_lost", source="controller reset")
+                self._end_move("move_stopped", reason="controller reset")
