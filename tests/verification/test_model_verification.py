@@ -144,3 +144,25 @@ def test_drake_gravity_torque_matches_a_hand_check():
 def test_wrist_margin_sign():
     assert wrist_margin([[0.25, 0, 0.15]], 0.0, ARM)[0] > 0
     assert wrist_margin([[0.6, 0, 0.15]], 0.0, ARM)[0] < 0
+
+
+def test_motion_radii_bound_the_arm():
+    from verification.model.checks_collision import motion_radii
+
+    R = motion_radii(ModelScene(SC, ARM))
+    assert R[0] >= ARM.reach and R[1] >= ARM.reach      # whole arm beyond J1 and J2
+    assert R[3] >= ARM.a[3] and np.all(np.diff(R) < 0)  # shrinking towards the spoon
+
+
+def test_collision_between_samples_is_found(scene):
+    """Both ends are clear; sweeping J1 at scooping height crosses the bowl's wall."""
+    from robobk.motion import trapezoid
+    from robobk.poses import load_poses
+    from verification.model.checks_collision import certified_clearance, motion_radii
+
+    q = load_poses()["pick_1"]
+    qa, qb = q.copy(), q.copy()
+    qa[0], qb[0] = np.radians(-100), np.radians(10)
+    assert scene.min_distance(qa)[0] > 0.01 and scene.min_distance(qb)[0] > 0.01
+    r = certified_clearance(scene, trapezoid(qa, qb), 2, 0.001, motion_radii(scene))
+    assert not r["certified"] and r["min"][0] < 0 and "bowl" in r["min"][2]
