@@ -166,3 +166,19 @@ def test_collision_between_samples_is_found(scene):
     assert scene.min_distance(qa)[0] > 0.01 and scene.min_distance(qb)[0] > 0.01
     r = certified_clearance(scene, trapezoid(qa, qb), 2, 0.001, motion_radii(scene))
     assert not r["certified"] and r["min"][0] < 0 and "bowl" in r["min"][2]
+
+
+def test_wrong_urdf_mapping_is_caught(tmp_path):
+    from robobk.kinematics import load_arm
+    from robobk.poses import load_poses
+    from verification.model.checks_kinematics import check_kinematics
+
+    text = open(ARM.file).read().replace(
+        "urdf: {joint: Joint_4, sign: 1.0, offset_deg: 0.0}",
+        "urdf: {joint: Joint_4, sign: -1.0, offset_deg: 0.0}")
+    f = tmp_path / "arm.yaml"
+    f.write_text(text)
+    bad = load_arm(f)
+    by = {c.id: c for c in check_kinematics(SC, bad, load_poses())}
+    assert not by["fk.drake_agreement"].passed
+    assert not by["fk.drake_orientation"].passed

@@ -96,6 +96,16 @@ def check_kinematics(sc: Scenario, arm: Arm, poses: dict, rng=0) -> list[Check]:
          "offset_frame4_mm": (c_mean * 1000).tolist(), "residual_m": resid,
          "histogram_mm": np.histogram(dev * 1000, bins=20)[0].tolist()}))
 
+    R_c = np.einsum("nji,njk->nik", T[:, :3, :3], R_dr)      # R₀₄ᵀ·R_WT per configuration
+    R_mean = R_c[0]
+    rot_dev = float(np.max(np.abs(R_c - R_mean)))
+    out.append(Check(
+        "fk.drake_orientation",
+        f"the URDF tool frame's orientation is DH frame 4's up to one constant rotation over "
+        f"{n} configurations (max |Δ| {rot_dev:.1e}), so the joint signs and offsets of the "
+        f"DH ↔ URDF mapping are right, not only the positions",
+        rot_dev < 1e-9, rot_dev, 1e-9, {"R_4T": R_mean.round(12).tolist()}))
+
     # IK round trips on random in-limit configurations with the arm in front of the column
     rr = arm.a[1] * np.cos(q[:, 1]) + arm.a[2] * np.cos(q[:, 1] + q[:, 2]) \
         + arm.a[3] * np.cos(spoon_pitch(q))
