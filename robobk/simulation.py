@@ -108,7 +108,7 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
         moving = plant.joint_state().moving
         if place == "X0" and state["left_x0"] and not moving:
             return True
-        if place in RESTING and not moving and not _person_pending(plant.person):
+        if place in RESTING and not moving and not s._timers and not _person_pending(plant.person):
             if state["rest_since"] is None:
                 state["rest_since"] = s.now()
             return s.now() - state["rest_since"] >= rest_s
@@ -126,8 +126,9 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
 
 
 def _person_pending(person) -> bool:
-    n = len(person.script.behaviours)
-    return len(person._done) < n
+    """The person still has something to do (a behaviour to start, or one to end)."""
+    return (len(person._done) < len(person.script.behaviours) or person._face_back_at is not None
+            or person._back_at is not None)
 
 
 def _summary(sup, plant, meal, timeline, wall, finished) -> dict:
