@@ -38,7 +38,7 @@ class TimeoutSpec:
 
     def __post_init__(self):
         if not self.seconds > 0:
-            raise ValueError(f"a timeout must last more than 0 s, found {self.seconds}")
+            raise ValueError(f"seconds must be more than 0, found {self.seconds}")
 
 
 @dataclass(frozen=True)

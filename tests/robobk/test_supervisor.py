@@ -1,0 +1,311 @@
+"""The supervisor core: firing rule at run time, u8 pre-emption, timers, bindings, log, invariants."""
+
+from __future__ import annotations
+
+import json
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from petri import Net, Place, Transition
+from petri.io import load_net
+from robobk.errors import DataFileError
+from robobk.plants import Plant
+from robobk.plants.ideal import IdealPlant
+from robobk.supervisor import (Action, BindingError, JsonlLog, Supervisor, SupervisorConfig,
+                               TimeoutSpec, broken_invariants, load_config, p_invariant_basis,
+                               read_log)
+
+ROOT = Path(__file__).resolve().parents[2]
+NET = ROOT / "models" / "feeding.net.yaml"
+
+
+@pytest.fixture(scope="module")
+def feeding_net():
+    return load_net(NET)
+
+
+def lamp_net():
+    """Three places, an ambiguous label 'both' and a u8 from every place."""
+    return Net("lamp", [Place("off"), Place("on"), Place("stop")],
+               [Transition("t_on", "go", ["off"], ["on"]),
+                Transition("t_off", "halt", ["on"], ["off"]),
+                Transition("both_a", "both", ["off"], ["on"]),
+                Transition("both_b", "both", ["off"], ["stop"]),
+                Transition("e_off", "u8", ["off"], ["stop"]),
+                Transition("e_on", "u8", ["on"], ["stop"])], initial={"off": 1})
+
+
+def loose():
+    return SupervisorConfig(strict_bindings=False)
+
+
+def drive(sup, *signals):
+    for s in signals:
+        sup.post(s)
+    sup.process()
+    return sup.place
+
+
+# ---------------------------------------------------------------- invariants
+
+def test_feeding_net_has_the_one_token_invariant(feeding_net):
+    assert p_invariant_basis(feeding_net) == [tuple([1] * 11)]
+
+
+def test_invariant_basis_of_two_independent_cycles():
+    net = Net("two", [Place(n) for n in "abcd"],
+              [Transition("ab", inputs=["a"], outputs=["b"]), Transition("ba", inputs=["b"], outputs=["a"]),
+               Transition("cd", inputs=["c"], outputs=["d"]),
+               Transition("dc", inputs=["d"], outputs=["c"])], initial={"a": 1, "c": 1})
+    basis = p_invariant_basis(net)
+    assert sorted(basis) == [(0, 0, 1, 1), (1, 1, 0, 0)]
+    y = np.array(basis)
+    assert not (y @ net.incidence).any()
+
+
+def test_invariant_basis_of_a_net_without_invariants_is_empty():
+    net = Net("grow", [Place("a")], [Transition("g", inputs=["a"], outputs={"a": 2})], initial={"a": 1})
+    assert p_invariant_basis(net) == []
+    assert broken_invariants(net, (5,)) == []
+
+
+# ---------------------------------------------------------------- firing rule
+
+def test_a_meal_cycle_of_signals_walks_the_net(feeding_net):
+    sup = Supervisor(feeding_net, config=loose())
+    assert drive(sup, "u1", "food_located", "u2", "u3", "u4", "u5", "u6", "u7") == "X1"
+    assert sup.fired[-1] == "u7_X7_X1"
+    assert not sup.rejected
+
+
+def test_an_event_the_marking_does_not_enable_is_rejected_and_logged(feeding_net):
+    sup = Supervisor(feeding_net, config=loose())
+    assert drive(sup, "u5", "u2", "bogus") == "X0"
+    assert sup.fired == []
+    assert [r["event"]["signal"] for r in sup.rejected] == ["u5", "u2", "bogus"]
+    assert all(r["reason"] == "not enabled" and r["marking"] == {"X0": 1} for r in sup.rejected)
+
+
+def test_u8_pre_empts_everything_queued(feeding_net):
+    sup = Supervisor(feeding_net, config=loose())
+    drive(sup, "u1", "food_located")
+    for s in ("u2", "u3", "u4"):
+        sup.post(s)
+    sup.post("u8", source="button")
+    sup.process()
+    assert sup.fired[-1] == "u8_X2_X8"
+    assert sup.place == "X8"
+    assert [r["event"]["signal"] for r in sup.rejected] == ["u2", "u3", "u4"]
+
+
+def test_u8_posted_from_another_thread_jumps_the_queue(feeding_net):
+    sup = Supervisor(feeding_net, config=loose())
+    for _ in range(2000):
+        sup.post("u2")                      # all rejected in X0: a long queue
+    order = []
+    sup.add_listener(lambda kind, rec: order.append(rec["event"]["signal"]))
+    t = threading.Thread(target=lambda: sup.post("u8", source="thread"))
+    first = sup.queue.get()                 # the supervisor is busy with the first event...
+    t.start()
+    t.join()
+    sup.handle(first)
+    sup.process()                           # ...and the u8 comes next, before 1999 others
+    assert order[:2] == ["u2", "u8"]
+    assert sup.place == "X8"
+
+
+def test_many_threads_posting_lose_no_event(feeding_net):
+    sup = Supervisor(feeding_net, config=loose())
+
+    def spam():
+        for _ in range(500):
+            sup.post("u3")
+
+    threads = [threading.Thread(target=spam) for _ in range(4)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert sup.process() == 2000
+    seqs = [r["event"]["seq"] for r in sup.rejected]
+    assert sorted(seqs) == seqs and len(set(seqs)) == 2000
+
+
+def test_an_ambiguous_event_is_rejected_and_stops_the_robot():
+    plant = IdealPlant()
+    sup = Supervisor(lamp_net(), plant, config=loose())
+    drive(sup, "both")
+    assert sup.rejected[0]["reason"] == "ambiguous"
+    assert sorted(sup.rejected[0]["candidates"]) == ["both_a", "both_b"]
+    assert sup.place == "stop" and sup.fired == ["e_off"]
+    assert not plant.drives_enabled
+
+
+# ---------------------------------------------------------------- bindings and timers
+
+class Recorder(Action):
+    """A test action that records what the supervisor asks of it."""
+
+    def __init__(self, log):
+        self.log = log
+
+    def start(self, ctx):
+        self.log.append(("start", ctx.place))
+
+    def cancel(self, ctx):
+        self.log.append(("cancel", ctx.place))
+
+
+def test_entering_starts_and_leaving_cancels_the_bound_actions(feeding_net):
+    calls = []
+    names = {p.action for p in feeding_net.places}
+    actions = {n: (lambda: Recorder(calls)) for n in names}
+    sup = Supervisor(feeding_net, IdealPlant(), actions)
+    drive(sup, "u1", "food_located", "u10")
+    assert calls == [("start", "X0"), ("cancel", "X0"), ("start", "X1"), ("cancel", "X1"),
+                     ("start", "X2"), ("cancel", "X2"), ("start", "X9")]
+
+
+def test_a_place_naming_an_unknown_action_is_an_error(feeding_net):
+    with pytest.raises(BindingError, match="place 'X0' binds to action 'park'"):
+        Supervisor(feeding_net, IdealPlant(), {})
+
+
+def test_a_binding_override_and_a_timeout_for_an_unknown_place_are_checked(feeding_net):
+    with pytest.raises(BindingError, match="no such place"):
+        Supervisor(feeding_net, config=SupervisorConfig(strict_bindings=False,
+                                                        timeouts={"X99": TimeoutSpec(1.0, "u11")}))
+
+
+def test_the_nets_place_timeout_fires_its_signal(feeding_net):
+    sup = Supervisor(feeding_net, config=loose())
+    drive(sup, "u1")
+    for _ in range(999):                    # 9.99 s of the 10 s X1 timeout
+        sup.step(0.01)
+    assert sup.place == "X1"
+    sup.step(0.01)
+    sup.step(0.01)
+    assert sup.place == "X10"
+    rec = [r for r in sup.log.records if r["kind"] == "fire"][-1]
+    assert rec["event"]["source"] == "timeout:X1" and rec["transition"] == "u11_X1_X10"
+
+
+def test_a_configured_timeout_overrides_the_nets_and_leaving_disarms_it(feeding_net):
+    cfg = SupervisorConfig(strict_bindings=False, timeouts={"X1": TimeoutSpec(0.5, "u10")})
+    sup = Supervisor(feeding_net, config=cfg)
+    drive(sup, "u1")
+    for _ in range(60):
+        sup.step(0.01)
+    assert sup.place == "X9"
+    sup2 = Supervisor(feeding_net, config=cfg)
+    drive(sup2, "u1", "food_located")       # left X1 before its timer ran out
+    for _ in range(100):
+        sup2.step(0.01)
+    assert sup2.place == "X2" and not sup2.rejected
+
+
+def test_plant_events_map_to_signals(feeding_net):
+    names = {p.action for p in feeding_net.places}
+    plant = IdealPlant()
+    sup = Supervisor(feeding_net, plant, {n: Action for n in names})
+    drive(sup, "u1", "food_located")
+    plant.inject("stall", joint="J2")
+    sup.step()
+    assert sup.place == "X8" and not plant.drives_enabled
+    plant.inject("estop_released")
+    sup.step()
+    plant.inject("start_requested")
+    sup.step()
+    assert sup.fired[-3:] == ["u8_X2_X8", "u9_X8_X9", "u1_X9_X0"]
+
+
+def test_the_ideal_plant_meets_the_protocol():
+    assert isinstance(IdealPlant(), Plant)
+
+
+# ---------------------------------------------------------------- invariant check at run time
+
+def test_a_marking_off_the_invariant_forces_the_emergency_and_halts(feeding_net):
+    plant = IdealPlant()
+    names = {p.action for p in feeding_net.places}
+    sup = Supervisor(feeding_net, plant, {n: Action for n in names})
+    drive(sup, "u1")
+    assert sup.inject_marking({"X1": 1, "X5": 1}) is False
+    assert sup.place == "X8" and sup.halted
+    assert plant.estops >= 1 and not plant.drives_enabled
+    forced = [r for r in sup.log.records if r["kind"] == "forced"][0]
+    assert forced["marking_before"] == {"X1": 1, "X5": 1}
+    assert forced["broken"][0]["found"] == 2 and forced["broken"][0]["expected"] == 1
+    drive(sup, "u9")
+    assert sup.rejected[-1]["reason"] == "halted" and sup.place == "X8"
+
+
+def test_a_sound_marking_passes_the_check(feeding_net):
+    sup = Supervisor(feeding_net, config=loose())
+    assert sup.inject_marking({"X4": 1}) is True
+    assert not sup.halted
+
+
+# ---------------------------------------------------------------- the log
+
+def test_the_jsonl_log_records_every_event_with_both_clocks(feeding_net, tmp_path):
+    path = tmp_path / "run.jsonl"
+    sup = Supervisor(feeding_net, IdealPlant(), {p.action: Action for p in feeding_net.places},
+                     log=JsonlLog(path))
+    for s in ("u1", "u5", "u8"):
+        drive(sup, s)
+    sup.close()
+    recs = read_log(path)
+    kinds = [r["kind"] for r in recs]
+    assert kinds[0] == "start" and kinds[-1] == "end"
+    handled = [r for r in recs if r["kind"] in ("fire", "reject")]
+    assert [r["event"]["signal"] for r in handled] == ["u1", "u5", "u8"]
+    for r in handled:
+        assert {"mono", "wall", "t", "marking", "plant"} <= set(r)
+        assert r["plant"]["drives"] in (True, False)
+    assert recs[0]["net_sha256"] and recs[0]["invariants"] == [[1] * 11]
+    assert [r["seq"] for r in recs] == list(range(1, len(recs) + 1))
+
+
+def test_the_log_is_append_only(feeding_net, tmp_path):
+    path = tmp_path / "run.jsonl"
+    for _ in range(2):
+        sup = Supervisor(feeding_net, config=loose(), log=JsonlLog(path))
+        drive(sup, "u1")
+        sup.close()
+    lines = path.read_text().splitlines()
+    first = lines[: len(lines) // 2]
+    assert len(lines) == 2 * len(first)
+    assert [json.loads(x)["kind"] for x in lines].count("start") == 2
+
+
+def test_a_malformed_log_line_is_reported_with_its_line(tmp_path):
+    p = tmp_path / "bad.jsonl"
+    p.write_text('{"kind": "start"}\n{"kind": "fire", \n')
+    with pytest.raises(DataFileError, match=r"bad.jsonl, line 2: expected one JSON object per line"):
+        read_log(p)
+
+
+# ---------------------------------------------------------------- configuration file
+
+def test_the_default_configuration_loads():
+    cfg = load_config()
+    assert cfg.emergency_label == "u8"
+    assert cfg.timeouts["X6"].signal == "u6"
+
+
+@pytest.mark.parametrize("text, where, what", [
+    ("supervisor:\n  timeouts:\n    X6: {seconds: -1.0, signal: u6}\n", "line 3", "seconds"),
+    ("supervisor:\n  emergency_lable: u8\n", "line 2", "unknown key 'emergency_lable'"),
+    ("supervisor:\n  period_s: fast\n", "line 2", "a number"),
+])
+def test_a_bad_configuration_names_file_and_line(tmp_path, text, where, what):
+    p = tmp_path / "sup.yaml"
+    p.write_text(text)
+    with pytest.raises(DataFileError) as err:
+        load_config(p)
+    msg = str(err.value)
+    assert str(p) in msg and where in msg and what in msg
