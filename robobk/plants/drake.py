@@ -166,28 +166,35 @@ class DrakePlant:
         self._v_idx = np.array([self.plant.GetJointByName(n).velocity_start() for n in self.arm.urdf_joints])
         self._q_idx = [self.plant.GetJointByName(n).position_start() for n in self.arm.urdf_joints]
         frames = scene_frames(self.scenario)
-        mouth_W = frames[self.scenario.frames.mouth][:3, 3]
+        self._mouth_W0 = frames[self.scenario.frames.mouth][:3, 3]
         self.bowl_W = frames[self.scenario.frames.bowl][:3, 3]
-        self.person = PersonState(person or PersonScript(), self.person_xyz,
-                                  mouth_W - self.person_xyz, rng=self.options.seed)
-        self.monitor = SafetyMonitor(limits or SafetyLimits(), self.arm.lower, self.arm.upper,
+        self._limits = limits or SafetyLimits()
+        self.reset(q0, person)
+
+    def reset(self, q0=None, person: PersonScript | None = None, camera: bool | None = None) -> None:
+        """Start afresh at ``q0`` (time 0, drives on, nothing loaded) without rebuilding Drake.
+
+        ``person`` replaces the person script (default: keep it); ``camera``
+        switches rendering (default: keep the current setting).
+        """
+        script = person if person is not None else getattr(self, "person", None)
+        script = script.script if isinstance(script, PersonState) else (script or PersonScript())
+        self.person = PersonState(script, self.person_xyz, self._mouth_W0 - self.person_xyz,
+                                  rng=self.options.seed)
+        self.monitor = SafetyMonitor(self._limits, self.arm.lower, self.arm.upper,
                                      self.arm.torque_capacity)
-        self._filter_spoon_food()
-        # state
         self.t = 0.0
         self.q = np.array(q0 if q0 is not None else np.zeros(4), dtype=float)
         self.qd = np.zeros(4)
         self._drives = True
-        self._move = None            # dict(traj, t0, id, tag)
+        self._move = None            # dict(traj, t0, id, tag, knots)
         self._move_seq = 0
         self._stopping = False
         self._stalled = np.zeros(4, dtype=bool)
-        self._offset = np.zeros(4)   # stalled joints: commanded minus actual (lost steps)
         self._events: list[PlantEvent] = []
         self._in_collision = False
         self._torque_key = None
         self._nominal = np.zeros(4)
-        self._v_idx_arr = None
         self._last_check_q = None
         self._last_check_head = None
         self.spoon_loaded = False
@@ -196,11 +203,13 @@ class DrakePlant:
         self._spoon = spoon_position(self.q, self.arm)
         self.spoon_speed = 0.0
         self.torque = np.zeros(4)
-        self._frame = None
         self._next_frame_t = 0.0
         self._next_viz_t = 0.0
-        self.camera_on = self.options.camera
-        self.trace = []              # (t, q, spoon speed, distance to mouth) every 10th step
+        if camera is not None:
+            self.camera_on = bool(camera)
+        elif not hasattr(self, "camera_on"):
+            self.camera_on = self.options.camera
+        self.trace = []              # (t, q1..q4, spoon speed, distance to mouth) every 10th step
         self._n = 0
         self._apply_positions()
         self._frame = self._capture()
@@ -298,9 +307,6 @@ class DrakePlant:
         self._move = None
         self._stopping = False
         self.qd = np.zeros(4)
-
-    def _filter_spoon_food(self):
-        """The spoon may touch the bowl's contents: that is the scoop (the food is visual only)."""
 
     def _apply_positions(self):
         q_u = self.arm.to_urdf(self.q)

@@ -1,0 +1,166 @@
+"""DrakePlant: steppers that follow or stall, limits, collisions, the camera, the protocol."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robobk.motion import JointTrajectory, trapezoid
+from robobk.person import Behaviour, PersonScript, Trigger
+from robobk.plants import Plant
+from robobk.plants.drake import DrakePlant, DrakePlantOptions
+from robobk.poses import load_poses
+
+
+@pytest.fixture(scope="module")
+def poses():
+    return load_poses()
+
+
+@pytest.fixture(scope="module")
+def plant(poses):
+    p = DrakePlant(options=DrakePlantOptions(camera=True), q0=poses["home"])
+    yield p
+    p.close()
+
+
+@pytest.fixture
+def fresh(plant, poses):
+    plant.reset(poses["home"], PersonScript(), camera=False)
+    return plant
+
+
+def run_until_still(p, limit=30.0):
+    evs = []
+    t_end = p.now() + limit
+    while p.now() < t_end:
+        p.advance(0.1)
+        evs += p.events()
+        if not p.joint_state().moving:
+            break
+    return evs
+
+
+def test_it_meets_the_plant_protocol(fresh):
+    assert isinstance(fresh, Plant)
+    js = fresh.joint_state()
+    assert len(js.q) == 4 and js.drives_enabled and not js.moving
+
+
+def test_a_move_follows_the_trapezoid_and_reports_its_end(fresh, poses):
+    traj = trapezoid(poses["home"], poses["detect"], scale=0.5)
+    mid = fresh.move(traj, tag="test")
+    fresh.advance(traj.duration / 2)
+    q_mid, _ = traj.sample(traj.times[0] + fresh.now())
+    assert np.allclose(fresh.joint_state().q, q_mid, atol=1e-9)
+    evs = run_until_still(fresh)
+    done = [e for e in evs if e.name == "move_done"]
+    assert [e.data["move_id"] for e in done] == [mid] and done[0].data["tag"] == "test"
+    assert np.allclose(fresh.joint_state().q, poses["detect"], atol=1e-9)
+    assert done[0].time == pytest.approx(traj.duration, abs=fresh.options.step_s + 1e-9)
+
+
+def test_estop_halts_at_once_and_disables_the_drives(fresh, poses):
+    fresh.move(trapezoid(poses["home"], poses["detect"], scale=0.5))
+    fresh.advance(1.0)
+    q = np.array(fresh.joint_state().q)
+    fresh.estop()
+    fresh.advance(1.0)
+    evs = fresh.events()
+    assert "move_stopped" in [e.name for e in evs]
+    assert not fresh.drives_enabled
+    assert np.array_equal(fresh.joint_state().q, q)
+    mid = fresh.move(trapezoid(q, poses["home"]))
+    fresh.advance(0.1)
+    rej = [e for e in fresh.events() if e.name == "move_rejected"]
+    assert rej and rej[0].data["move_id"] == mid
+    assert np.array_equal(fresh.joint_state().q, q)
+
+
+def test_stop_decelerates_to_rest_within_the_stepper_ramp(fresh, poses):
+    traj = trapezoid(poses["home"], poses["detect"], scale=1.0)
+    fresh.move(traj)
+    fresh.advance(traj.duration / 2)
+    qd = np.abs(fresh.joint_state().qd)
+    q0 = np.array(fresh.joint_state().q)
+    assert qd.max() > 0
+    fresh.stop()
+    evs = run_until_still(fresh)
+    assert [e.name for e in evs if e.name.startswith("move_")] == ["move_stopped"]
+    travelled = np.abs(np.array(fresh.joint_state().q) - q0)
+    bound = qd ** 2 / (2 * fresh.arm.a_max) + qd * fresh.options.step_s + 1e-9
+    assert np.all(travelled <= bound) and travelled.max() > 0
+    assert fresh.drives_enabled
+
+
+def test_a_push_beyond_the_motor_stalls_the_joint(fresh, poses):
+    push = Behaviour("overload", Trigger(at_s=0.0), duration_s=None, joint="J2", torque_Nm=2.0)
+    fresh.reset(poses["home"], PersonScript(behaviours=[push]))
+    fresh.move(trapezoid(poses["home"], poses["detect"], scale=0.5))
+    evs = run_until_still(fresh, 10.0)
+    stall = [e for e in evs if e.name == "stall"]
+    assert stall and stall[0].data["joint"] == "J2"
+    assert stall[0].data["required_Nm"] > stall[0].data["capacity_Nm"]
+    assert fresh.joint_state().q[1] == pytest.approx(poses["home"][1], abs=0.05)
+    assert not np.allclose(fresh.joint_state().q, poses["detect"], atol=1e-3)
+
+
+def test_a_push_within_the_motor_does_not_stall(fresh, poses):
+    push = Behaviour("overload", Trigger(at_s=0.0), duration_s=None, joint="J2", torque_Nm=0.3)
+    fresh.reset(poses["home"], PersonScript(behaviours=[push]))
+    fresh.move(trapezoid(poses["home"], poses["detect"], scale=0.5))
+    evs = run_until_still(fresh, 10.0)
+    assert "stall" not in [e.name for e in evs]
+    assert np.allclose(fresh.joint_state().q, poses["detect"], atol=1e-9)
+
+
+def test_a_move_past_a_joint_limit_is_stopped_at_the_limit(fresh, poses):
+    q0 = poses["home"]
+    q1 = q0.copy()
+    q1[2] = np.radians(-170.0)                 # J3 limit is -155 deg
+    fresh.move(JointTrajectory(np.array([0.0, 4.0]), np.array([q0, q1])))
+    evs = run_until_still(fresh, 10.0)
+    lim = [e for e in evs if e.name == "limit"]
+    assert lim and lim[0].data["joint"] == "J3"
+    assert fresh.joint_state().q[2] >= fresh.arm.lower[2] - 1e-12
+
+
+def test_driving_the_spoon_into_the_table_is_a_collision(fresh, poses):
+    q0 = poses["ready_to_pick"]
+    fresh.reset(q0)
+    q1 = q0.copy()
+    q1[1] -= np.radians(40.0)                  # shoulder down: the spoon goes through the table
+    fresh.move(trapezoid(q0, q1, scale=0.3))
+    evs = run_until_still(fresh, 20.0)
+    hits = [e for e in evs if e.name == "collision"]
+    assert hits and any("table::top" in pair or "bowl::" in " ".join(pair)
+                        for pair in map(tuple, hits[0].data["pairs"]))
+    assert not fresh.joint_state().moving
+
+
+def test_the_named_poses_are_collision_free(fresh, poses):
+    for name in ("home", "detect", "ready_to_pick", "pick_1", "pick_2", "pick_3"):
+        fresh.reset(poses[name])
+        fresh.advance(0.05)
+        assert "collision" not in [e.name for e in fresh.events()], name
+
+
+def test_the_camera_renders_640x480_and_sees_the_mouth_from_detect(plant, poses):
+    plant.reset(poses["detect"], PersonScript(), camera=True)
+    plant.advance(0.2)
+    f = plant.camera_frame()
+    assert f.image.shape == (480, 640, 3) and f.image.dtype == np.uint8
+    assert f.image.std() > 5                  # not a blank frame
+    assert f.truth["mouth_visible"] and 0 <= f.truth["mouth_px"][0] < 640
+    plant.set_camera(False)
+    plant.advance(0.2)
+    assert plant.camera_frame().image is None and plant.camera_frame().truth["mouth_visible"]
+
+
+def test_the_face_is_not_visible_from_the_bowl_or_when_turned_away(fresh, poses):
+    fresh.reset(poses["ready_to_pick"])
+    assert not fresh.camera_frame().truth["mouth_visible"]
+    away = Behaviour("turn_away", Trigger(at_s=0.0), duration_s=None)
+    fresh.reset(poses["detect"], PersonScript(behaviours=[away]))
+    fresh.advance(0.3)
+    assert not fresh.camera_frame().truth["mouth_visible"]
