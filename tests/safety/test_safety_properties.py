@@ -1,0 +1,82 @@
+"""The runtime safety monitor: each of P10-P13 holds on a sound sample and fails on a bad one."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robobk.safety import SafetyLimits, SafetyMonitor, Sample
+
+LOWER = np.radians([-180.0, -144.0, -155.0, -180.0])
+UPPER = -LOWER
+CAP = np.array([2.16, 1.26, 2.475, 0.04])
+MOUTH = np.array([0.25, 0.0, 0.30])
+
+
+def sample(t=1.0, q=None, qd=None, drives=True, spoon=(0.10, 0.0, 0.30), speed=0.0, pitch=0.0,
+           torque=None):
+    return Sample(t, np.zeros(4) if q is None else np.asarray(q, float),
+                  np.zeros(4) if qd is None else np.asarray(qd, float), drives,
+                  np.asarray(spoon, float), speed, pitch, MOUTH,
+                  np.zeros(4) if torque is None else np.asarray(torque, float))
+
+
+def monitor(place):
+    m = SafetyMonitor(SafetyLimits(), LOWER, UPPER, CAP)
+    m.place = place
+    return m
+
+
+def props(m, s):
+    return sorted({v.property for v in m.check(s)})
+
+
+def test_a_sound_sample_violates_nothing():
+    m = monitor("X5")
+    assert props(m, sample()) == [] and m.ok
+
+
+def test_p10_drives_must_be_off_in_x8_after_the_bound():
+    m = monitor("X8")
+    assert props(m, sample(t=0.0, drives=True)) == []          # the stop is under way
+    assert props(m, sample(t=0.04, drives=True)) == []
+    assert props(m, sample(t=0.06, drives=True)) == ["P10"]
+    m2 = monitor("X8")
+    m2.check(sample(t=0.0, drives=False))
+    assert props(m2, sample(t=0.1, drives=False, qd=[0, 0.01, 0, 0])) == ["P10"]
+    assert props(monitor("X8"), sample(t=0.1, drives=False)) == []
+
+
+def test_p11_spoon_level_from_x4_to_x6_only():
+    tilt = math.radians(12.0)
+    for place in ("X4", "X5", "X6"):
+        assert props(monitor(place), sample(pitch=tilt)) == ["P11"]
+    for place in ("X2", "X3", "X7"):
+        assert props(monitor(place), sample(pitch=tilt)) == []
+    assert props(monitor("X5"), sample(pitch=math.radians(9.9))) == []
+
+
+def test_p12_speed_near_the_face_and_the_keep_out_sphere():
+    assert props(monitor("X5"), sample(spoon=(0.17, 0, 0.30), speed=0.06)) == ["P12"]
+    assert props(monitor("X5"), sample(spoon=(0.17, 0, 0.30), speed=0.05)) == []
+    assert props(monitor("X2"), sample(spoon=(0.10, 0, 0.30), speed=0.5)) == []   # 0.15 m away
+    assert props(monitor("X6"), sample(spoon=(0.235, 0, 0.30))) == ["P12"]          # 0.015 m
+
+
+def test_p13_joint_limits_and_motor_capacity():
+    assert props(monitor("X2"), sample(q=[0, math.radians(145), 0, 0])) == ["P13"]
+    assert props(monitor("X2"), sample(torque=[0, 1.27, 0, 0])) == ["P13"]
+    assert props(monitor("X2"), sample(torque=[0, -1.25, 2.4, 0.039])) == []
+
+
+def test_the_first_violation_is_kept_and_the_rest_counted():
+    m = monitor("X5")
+    for t in (1.0, 1.1, 1.2):
+        m.check(sample(t=t, spoon=(0.17, 0, 0.30), speed=0.2))
+    assert len(m.violations) == 1 and m.violations[0].t == 1.0
+    assert m.counts == {"P12": 3}
+    s = m.summary()
+    assert s["peak_speed_near_face_mps"] == pytest.approx(0.2)
+    assert s["min_mouth_distance_m"] == pytest.approx(0.08)
