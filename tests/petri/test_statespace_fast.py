@@ -1,0 +1,146 @@
+"""The fast engine against the plain breadth-first search and the contest's oracles."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from petri import Net, Place, Transition
+from petri.errors import StateSpaceLimit, Unbounded
+from petri.examples import counter_net, mutex_net, philosophers, producer_consumer
+from petri.fast import Layout, count_states, implied_places, reachability_graph
+from petri.io import load_net
+from petri.statespace import explore
+
+MCC = Path("/work/shared/data/mcc")
+SMALL_MCC = ["Philosophers-PT-000005", "TokenRing-PT-005", "SharedMemory-PT-000005",
+             "IBM319-PT-none", "Dekker-PT-010", "Peterson-PT-2"]
+
+
+def oracle(model: str) -> dict[str, int]:
+    out = {}
+    for line in (MCC / model / "StateSpace.oracle").read_text().splitlines():
+        m = re.match(r"STATE_SPACE (\w+)\s+(\d+)", line)
+        if m:
+            out[m.group(1)] = int(m.group(2))
+    return out
+
+
+@pytest.mark.parametrize("model", SMALL_MCC)
+def test_contest_state_spaces_match_the_oracles(model):
+    net = load_net(MCC / model / "model.pnml")
+    g = reachability_graph(net)
+    want = oracle(model)
+    assert g.num_states == want["STATES"]
+    if "TRANSITIONS" in want:
+        assert g.num_edges == want["TRANSITIONS"]
+    assert max(g.place_bounds().values()) == want["MAX_TOKEN_IN_PLACE"]
+    assert g.max_tokens_per_marking() == want["MAX_TOKEN_PER_MARKING"]
+    c = count_states(net)
+    assert (c.states, c.edges) == (g.num_states, g.num_edges)
+    assert c.deadlocks == len(g.deadlocks())
+
+
+def test_numbering_and_traces_equal_the_plain_search():
+    net = philosophers(4)
+    g, ss = reachability_graph(net), explore(net)
+    assert g.markings == ss.markings
+    assert sorted(g.edges) == sorted(ss.edges)
+    for d in g.deadlocks():
+        assert g.trace_to(d) == ss.trace_to(d)
+        assert len(g.trace_to(d)) == len(ss.trace_to(d))
+    assert g.dead_transitions() == ss.dead_transitions()
+    assert g.index_of(net.initial_marking) == 0
+
+
+def test_limit_and_unbounded():
+    with pytest.raises(StateSpaceLimit):
+        reachability_graph(philosophers(5), max_states=100)
+    with pytest.raises(Unbounded) as exc:
+        reachability_graph(counter_net())
+    assert exc.value.places == ["count"] and exc.value.trace == ["tick"]
+
+
+def test_counters_widen_their_fields():
+    net = producer_consumer(7)
+    g = reachability_graph(net)
+    assert g.place_bounds()["buffer"] == 7
+    assert g.num_states == len(explore(net).markings)
+
+
+def test_implied_places_are_left_out_of_the_key():
+    net = mutex_net()
+    imp = implied_places(net)
+    assert imp  # the lock is implied by the two processes
+    lay = Layout.from_widths([1] * len(net.places), imp)
+    assert lay.key_words == 1 and lay.nwords == 2
+    assert count_states(net).states == 3
+
+
+def test_graph_views():
+    g = reachability_graph(mutex_net())
+    nxg = g.graph()
+    assert nxg.number_of_nodes() == 3 and nxg.number_of_edges() == 4
+    assert g.successors(0) and all(0 <= d < 3 for _, d in g.successors(0))
+
+
+# ---------------------------------------------------------------- random nets
+@st.composite
+def small_nets(draw):
+    np_ = draw(st.integers(1, 4))
+    nt = draw(st.integers(1, 4))
+    places = []
+    for i in range(np_):
+        cap = draw(st.sampled_from([None, None, 1, 2, 3]))
+        places.append(Place(f"p{i}", capacity=cap))
+    trs = []
+    for j in range(nt):
+        arcs = {}
+        for kind in ("inputs", "outputs", "inhibitors"):
+            ws = {f"p{i}": draw(st.integers(0, 2 if kind != "inhibitors" else 3))
+                  for i in range(np_)}
+            if kind == "inhibitors" and not draw(st.booleans()):
+                ws = {}
+            arcs[kind] = {k: v for k, v in ws.items() if v}
+        trs.append(Transition(f"t{j}", **arcs))
+    init = {}
+    for p in places:
+        k = draw(st.integers(0, 2))
+        if p.capacity is not None:
+            k = min(k, p.capacity)
+        init[p.name] = k
+    return Net("random", places, trs, initial=init)
+
+
+def outcome(fn, net):
+    try:
+        return "ok", fn(net)
+    except StateSpaceLimit:
+        return "limit", None
+    except Unbounded as exc:
+        return "unbounded", (exc.places, exc.trace)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_nets())
+def test_fast_engine_agrees_with_plain_search(net):
+    a = outcome(lambda n: explore(n, max_states=300), net)
+    b = outcome(lambda n: reachability_graph(n, max_states=300), net)
+    if a[0] == "unbounded" or b[0] == "unbounded":
+        # covering an ancestor is only conclusive for monotone nets; both engines must agree there
+        if not (net.has_capacities or net.has_inhibitors):
+            assert a == b
+        return
+    assert a[0] == b[0]
+    if a[0] == "ok":
+        ss, g = a[1], b[1]
+        assert g.markings == ss.markings
+        assert sorted(g.edges) == sorted(ss.edges)
+        assert g.deadlocks() == ss.deadlocks()
+        assert g.place_bounds() == ss.place_bounds()
+        c = count_states(net, max_states=300)
+        assert (c.states, c.edges, c.deadlocks) == (ss.num_states, ss.num_edges, len(ss.deadlocks()))
