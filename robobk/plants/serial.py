@@ -55,13 +55,16 @@ class SerialPlantOptions:
     """Host-side settings of the hardware plant (the firmware's config is sent from here)."""
 
     home_on_start: bool = True
-    home_timeout_s: float = 20.0
-    home_steps: tuple = (0, 0, 0, 0)        # motor steps at the switches (HOME_POSITION)
-    homing_speed: tuple = (400, 400, 400, 0)
-    homing_pulloff: tuple = (40, 40, 40, 0)
+    home_timeout_s: float = 30.0
+    #: motor steps where each switch opens (the firmware's HOME_POSITION)
+    home_steps: tuple[int, int, int, int] = (0, 0, 0, 0)
+    homing_speed: tuple[int, int, int, int] = (400, 400, 400, 0)
+    homing_pulloff: tuple[int, int, int, int] = (40, 40, 40, 0)
+    #: motor steps to move to after homing (the switches lie beyond the joint limits)
+    park_steps: tuple[int, int, int, int] | None = None
     max_segments: int = 4                   # firmware MOVEs per trajectory (<= MOVE_QUEUE)
-    status_period_s: float = 0.02
-    sim_limit_at: tuple = (-200, -200, -200)  # switch positions of the simulated arm
+    #: switch positions of the simulated arm, in steps from where it powers up
+    sim_limit_at: tuple[int, int, int] = (-200, -200, -200)
 
 
 class SerialPlant:
@@ -143,9 +146,23 @@ class SerialPlant:
                 raise PlantFault(f"homing failed: alarm {Alarm(st['alarm']).name}")
             if st["homed"] == 0x0F and st["state"] == State.IDLE:
                 self._drop_fw_events(Event.HOMED)
+                if self.options.park_steps is not None:
+                    self._park(deadline)
                 return
             time.sleep(0.02)
         raise PlantFault(f"homing did not finish within {self.options.home_timeout_s} s")
+
+    def _park(self, deadline):
+        self.link.command(Command.MOVE, *(int(s) for s in self.options.park_steps), 0)
+        while time.monotonic() < deadline:
+            st = self._poll()
+            if st["alarm"] != Alarm.NONE:
+                raise PlantFault(f"parking after homing failed: alarm {Alarm(st['alarm']).name}")
+            if st["state"] == State.IDLE and st["queue"] == 0:
+                self._drop_fw_events(Event.MOVE_DONE)
+                return
+            time.sleep(0.02)
+        raise PlantFault("parking after homing did not finish in time")
 
     # ------------------------------------------------------------------ protocol
     def now(self) -> float:
@@ -156,6 +173,8 @@ class SerialPlant:
         self._poll()
         self._pump()
         if self.twin is not None:
+            if self.twin.drives_enabled != self.drives_enabled:
+                (self.twin.enable_drives if self.drives_enabled else self.twin.disable_drives)()
             self.twin.q = np.array(self._q(), dtype=float)
             self.twin.qd = self._qd.copy()
             self.twin.advance(dt)

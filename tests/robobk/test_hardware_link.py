@@ -93,7 +93,7 @@ def test_socket_url_with_a_peer_that_answers():
 
 
 def test_cli_run_reports_a_missing_port(capsys):
-    rc = cli_main(["run", "--port", "/dev/ttyROBOBK-nope", "--cycles", "1"])
+    rc = cli_main(["run", "--port", "/dev/ttyROBOBK-nope", "--no-twin"])
     assert rc == 2
     err = capsys.readouterr().err
     assert "expected an existing port" in err and "Traceback" not in err
