@@ -169,6 +169,9 @@ class DrakePlant:
         self._mouth_W0 = frames[self.scenario.frames.mouth][:3, 3]
         self.bowl_W = frames[self.scenario.frames.bowl][:3, 3]
         self._limits = limits or SafetyLimits()
+        if meshcat is not None:
+            # look at the arm, the bowl and the person from the side
+            meshcat.SetCameraPose(np.array([0.35, -0.95, 0.55]), np.array([0.15, 0.0, 0.18]))
         self.reset(q0, person)
 
     def reset(self, q0=None, person: PersonScript | None = None, camera: bool | None = None) -> None:
@@ -213,6 +216,8 @@ class DrakePlant:
         self._n = 0
         self._apply_positions()
         self._frame = self._capture()
+        if self.viz is not None:
+            self.diagram.ForcedPublish(self.context)
 
     # ------------------------------------------------------------------ protocol
     def now(self) -> float:
