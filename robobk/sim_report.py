@@ -31,7 +31,8 @@ def figures(result) -> dict[str, bytes]:
             ax.plot(tr[:, 0], np.degrees(tr[:, 1 + j]), label=f"J{j + 1}")
     ax.set_xlabel("simulated time (s)")
     ax.set_ylabel("DH joint angle (deg)")
-    ax.legend(loc="upper right", ncol=4, fontsize=8)
+    if len(tr):
+        ax.legend(loc="upper right", ncol=4, fontsize=8)
     ax.grid(alpha=0.3)
     out["joints"] = _png(fig)
     fig, ax = plt.subplots(figsize=(8, 3.2))

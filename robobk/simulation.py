@@ -116,9 +116,13 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
         return False
 
     wall0 = time.perf_counter()
-    sup.post("u1", source="user", data={"note": "start the meal"})
     cb = (lambda s: progress(s, meal)) if progress is not None else None
-    finished = sup.run(until, max_sim_s, on_step=cb)
+    if bites > 0:
+        sup.post("u1", source="user", data={"note": "start the meal"})
+        finished = sup.run(until, max_sim_s, on_step=cb)
+    else:                                   # nothing to eat: the robot stays parked
+        sup.step()
+        finished = True
     wall = time.perf_counter() - wall0
     sup.close()
     summary = _summary(sup, plant, meal, timeline, wall, finished)

@@ -1,0 +1,100 @@
+"""``robobk simulate`` end to end: summary, log, report, replay, bad input, a failing run."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from robobk.cli import main
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+KEYS = {"bites_delivered", "violations", "sim_time_s", "wall_time_s", "min_mouth_distance_m",
+        "peak_speed_near_face_mps", "final_place", "time_per_bite_s", "faults", "safety_verdict"}
+
+
+def simulate(capsys, *argv):
+    code = main(["simulate", *argv])
+    out = capsys.readouterr()
+    return code, out
+
+
+@pytest.fixture(scope="module")
+def three_bites(tmp_path_factory):
+    out = tmp_path_factory.mktemp("meal")
+    code = main(["simulate", "--bites", "3", "--json", "--no-camera", "--out", str(out)])
+    return code, out
+
+
+def test_three_bites_complete_without_a_violation(three_bites):
+    code, out = three_bites
+    assert code == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert KEYS <= set(s)
+    assert s["bites_delivered"] == 3 and s["violations"] == [] and s["final_place"] == "X0"
+    assert len(s["time_per_bite_s"]) == 3 and all(20 < x < 60 for x in s["time_per_bite_s"])
+    assert s["min_mouth_distance_m"] > 0.02 and s["peak_speed_near_face_mps"] <= 0.05
+    assert s["sim_time_s"] > s["wall_time_s"] > 0
+
+
+def test_the_json_flag_prints_one_object(tmp_path, capsys):
+    code, out = simulate(capsys, "--bites", "0", "--json", "--no-camera", "--out", str(tmp_path))
+    assert code == 0
+    s = json.loads(out.out)
+    assert s["bites_delivered"] == 0 and s["final_place"] == "X0" and KEYS <= set(s)
+
+
+def test_the_log_of_the_meal_replays(three_bites, capsys):
+    _, out = three_bites
+    assert main(["replay", str(out / "log.jsonl"), "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["ok"] and r["fired"] >= 3 * 7
+
+
+def test_a_meal_with_the_camera_reruns_to_the_same_firings(tmp_path, capsys):
+    code, out = simulate(capsys, "--bites", "1", "--person", "pause", "--camera",
+                         "--out", str(tmp_path))
+    assert code == 0
+    assert "final place          X9" in out.out and "pass" in out.out
+    html = (tmp_path / "summary.html").read_text()
+    assert html.count("data:image/png;base64,") == 3
+    assert main(["replay", str(tmp_path / "log.jsonl"), "--rerun"]) == 0
+    assert "rerun ok" in capsys.readouterr().out
+
+
+def test_a_bad_person_script_is_bad_input_naming_file_and_line(tmp_path, capsys):
+    bad = tmp_path / "person_bad.yaml"
+    bad.write_text("person:\n  bite_delay_s: 1.0\n  behaviours:\n    - do: dance\n      when: {at_s: 1.0}\n")
+    code, out = simulate(capsys, "--person", str(bad), "--no-camera", "--out", str(tmp_path))
+    assert code == 2
+    assert f"{bad}, line 4" in out.err and "dance" in out.err and "Traceback" not in out.err
+    assert not (tmp_path / "summary.json").exists()
+
+
+def test_a_missing_person_script_is_bad_input(tmp_path, capsys):
+    code, out = simulate(capsys, "--person", "nobody", "--no-camera", "--out", str(tmp_path))
+    assert code == 2 and "no such file" in out.err
+
+
+def test_a_bad_scenario_is_bad_input_naming_file_and_line(tmp_path, capsys):
+    bad = tmp_path / "scenario.yaml"
+    bad.write_text("arm: arm.yaml\nfeeding:\n  stand_off_mm: near\n")
+    code, out = simulate(capsys, "--scenario", str(bad), "--no-camera", "--out", str(tmp_path))
+    assert code == 2 and f"{bad}, line" in out.err and "Traceback" not in out.err
+
+
+def test_an_unsafe_approach_fails_the_run(tmp_path, capsys):
+    models = tmp_path / "models"
+    shutil.copytree(MODELS, models)
+    sc = models / "scenario.yaml"
+    sc.write_text(sc.read_text().replace("linear_speed_mm_s: 30.0", "linear_speed_mm_s: 90.0")
+                  .replace("linear_accel_mm_s2: 60.0", "linear_accel_mm_s2: 200.0"))
+    code, out = simulate(capsys, "--bites", "1", "--scenario", str(sc), "--no-camera", "--json",
+                         "--out", str(tmp_path / "run"))
+    assert code == 1
+    s = json.loads(out.out)
+    assert s["safety_verdict"] == "fail"
+    assert [v["property"] for v in s["violations"]] == ["P12"]
+    assert s["violations"][0]["place"] in ("X5", "X7")
