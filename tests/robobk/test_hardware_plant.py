@@ -1,0 +1,86 @@
+"""SerialPlant on the firmware in simavr: the Plant protocol over the real link."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robobk.motion import angles_to_steps, trapezoid
+from robobk.plants import Plant
+from robobk.plants.serial import SerialPlant
+
+
+def _until(plant, names, timeout=5.0):
+    seen = []
+    t0 = plant.now()
+    while plant.now() - t0 < timeout:
+        plant.advance(0.02)
+        seen += plant.events()
+        if any(e.name in names for e in seen):
+            return seen
+    raise AssertionError(f"none of {names} within {timeout} s: {seen}")
+
+
+@pytest.fixture(scope="module")
+def plant():
+    p = SerialPlant("sim")
+    yield p
+    p.close()
+
+
+def test_is_a_plant_and_homed(plant):
+    assert isinstance(plant, Plant)
+    st = plant.joint_state()
+    assert st.drives_enabled and not st.moving
+    assert plant.snapshot()["homed"] == 0x0F
+
+
+def test_move_arrives_at_the_target_in_steps(plant):
+    q0 = np.array(plant.joint_state().q)
+    q1 = q0 + np.radians([4.0, -3.0, 5.0, 8.0])
+    mid = plant.move(trapezoid(q0, q1, plant.arm), tag="t")
+    ev = _until(plant, {"move_done"})
+    done = [e for e in ev if e.name == "move_done"]
+    assert done[0].data == {"move_id": mid, "tag": "t"}
+    plant.advance(0.05)
+    st = plant.snapshot()
+    assert st["steps"] == [int(s) for s in angles_to_steps(q1, plant.arm)]
+    assert plant.sim.status().steps != (0, 0, 0, 0)
+
+
+def test_move_beyond_the_joint_limits_is_rejected(plant):
+    q0 = np.array(plant.joint_state().q)
+    q1 = q0.copy()
+    q1[1] = plant.arm.upper[1] + 0.2
+    traj = trapezoid(q0, q1, plant.arm)
+    mid = plant.move(traj)
+    ev = plant.events()
+    assert [(e.name, e.data["reason"]) for e in ev if e.data.get("move_id") == mid] == [
+        ("move_rejected", "joint limit")]
+
+
+def test_estop_then_enable_rehomes(plant):
+    q0 = np.array(plant.joint_state().q)
+    mid = plant.move(trapezoid(q0, q0 + np.radians([20, 0, 0, 0]), plant.arm))
+    plant.advance(0.2)
+    plant.estop()
+    ev = plant.events()
+    assert ("move_stopped", mid) in [(e.name, e.data.get("move_id")) for e in ev]
+    assert not plant.drives_enabled
+    assert not plant.sim.status().enabled
+    mid2 = plant.move(trapezoid(q0, q0, plant.arm))
+    assert [e.name for e in plant.events() if e.data.get("move_id") == mid2] == ["move_rejected"]
+    plant.enable_drives()            # RESET_ALARM + HOME
+    assert plant.drives_enabled and plant.snapshot()["homed"] == 0x0F
+
+
+def test_abort_pin_is_estop_pressed(plant):
+    plant.sim.press_abort(True)
+    try:
+        ev = _until(plant, {"estop_pressed"}, timeout=2)
+        assert "estop_pressed" in [e.name for e in ev]
+        assert not plant.drives_enabled
+    finally:
+        plant.sim.press_abort(False)
+    plant.enable_drives()
+    assert plant.drives_enabled
