@@ -2,7 +2,7 @@
 # The net itself (places, transitions, the X1/X4 search timeouts) is models/feeding.net.yaml.
 supervisor:
   emergency_label: u8          # pre-empts every queued event; forced when an invariant breaks
-  period_s: 0.01               # control period (plant time per supervisor step)
+  period_s: 0.02               # control period (plant time per supervisor step; the Drake plant steps at 50 Hz)
   check_invariants: true
   # plant event -> net signal (these are the defaults; "" ignores an event)
   event_signals:
