@@ -121,6 +121,7 @@ class SerialPlant:
         spr = np.asarray(arm.steps_per_rev, dtype=float)
         vmax = np.rint(np.asarray(arm.v_max) * spr / (2 * np.pi)).astype(int)
         amax = np.rint(np.asarray(arm.a_max) * spr / (2 * np.pi)).astype(int)
+        self._accel_steps = np.maximum(1, amax).astype(float)
         for ax in range(4):
             self.link.command(Command.SET_CONFIG, Config.MAX_SPEED, ax, max(1, int(vmax[ax])))
             self.link.command(Command.SET_CONFIG, Config.ACCEL, ax, max(1, int(amax[ax])))
@@ -173,14 +174,7 @@ class SerialPlant:
         self._poll()
         self._pump()
         if self.twin is not None:
-            if self.twin.drives_enabled != self.drives_enabled:
-                (self.twin.enable_drives if self.drives_enabled else self.twin.disable_drives)()
-            self.twin.q = np.array(self._q(), dtype=float)
-            self.twin.qd = self._qd.copy()
-            self.twin.advance(dt)
-            for ev in self.twin.events():
-                if not ev.name.startswith("move_"):
-                    self._emit(ev.name, **dict(ev.data))
+            self._mirror()
         left = end - time.monotonic()
         if left > 0:
             time.sleep(left)
@@ -200,14 +194,23 @@ class SerialPlant:
         t = np.asarray(trajectory.times, dtype=float) - float(trajectory.times[0])
         n = len(t) - 1
         k = max(1, min(self.options.max_segments, MOVE_QUEUE, n))
-        if n and self._plain_trapezoid(q, t[-1]):
+        if n and self._plain_trapezoid(q, t):
             k = 1   # the firmware's own synchronised trapezoid is this trajectory
         idx = sorted({int(round(i * n / k)) for i in range(1, k + 1)}) if n else [0]
         steps = angles_to_steps(q[idx], self.arm)
         prev_t = 0.0
         fw_id = None
+        prev_steps = angles_to_steps(q[0], self.arm)
         for j, i in enumerate(idx):
-            ms = int(round(min(65.535, max(0.0, t[i] - prev_t)) * 1000))
+            seg_t = max(0.0, t[i] - prev_t)
+            if k > 1 and seg_t > 0:
+                # the firmware's trapezoid of this duration cruises above the segment's
+                # average speed; add one ramp time so it cruises at the average instead
+                d = np.abs(steps[j] - prev_steps).astype(float)
+                ax = int(np.argmax(d))
+                seg_t += (d[ax] / seg_t) / self._accel_steps[ax]
+            prev_steps = steps[j]
+            ms = int(round(min(65.535, seg_t) * 1000))
             prev_t = t[i]
             try:
                 r = self.link.command(Command.MOVE, *(int(s) for s in steps[j]), ms)
@@ -293,19 +296,59 @@ class SerialPlant:
         raise AttributeError(name)
 
     # ------------------------------------------------------------------ internals
-    def _plain_trapezoid(self, q, duration) -> bool:
-        """A straight joint-space move no slower than the nominal trapezoid: one MOVE."""
+    def _mirror(self):
+        """Bring the twin to this plant's time, interpolating the measured positions.
+
+        The twin steps in its own ``step_s``; the poll interval is wall-clock and uneven, so
+        the motion since the last mirror is spread over the twin steps that cover it (the
+        twin's spoon speed, and its safety checks, then see the real average speed).
+        """
+        twin = self.twin
+        if twin.drives_enabled != self.drives_enabled:
+            (twin.enable_drives if self.drives_enabled else twin.disable_drives)()
+        h = twin.options.step_s
+        q_new = np.array(self._q(), dtype=float)
+        q_old = getattr(self, "_twin_q", None)
+        if q_old is None:
+            q_old = q_new
+            self._twin_t = self.now()
+        n = max(1, int(round((self.now() - self._twin_t) / h)))
+        n = min(n, 50)
+        for k in range(1, n + 1):
+            twin.q = q_old + (q_new - q_old) * (k / n)
+            twin.qd = (q_new - q_old) / (n * h)
+            twin.advance(h)
+        self._twin_t += n * h
+        if abs(self.now() - self._twin_t) > 1.0:     # fell far behind: resynchronise
+            self._twin_t = self.now()
+        self._twin_q = q_new
+        for ev in twin.events():
+            if not ev.name.startswith("move_"):
+                self._emit(ev.name, **dict(ev.data))
+
+    def _plain_trapezoid(self, q, t) -> bool:
+        """Is this trajectory a synchronised trapezoid (at any speed scale)?  Then one MOVE.
+
+        The scale is found by bisection on the trapezoid's duration; the knots must then
+        lie on that trapezoid (a governed trajectory, slowed near the face, does not).
+        """
         from ..motion import trapezoid
 
-        a, b = q[0], q[-1]
-        d = b - a
-        L = float(np.dot(d, d))
-        if L <= 0:
+        a, b, duration = q[0], q[-1], float(t[-1])
+        if float(np.abs(b - a).max()) == 0.0:
             return True
-        s = (q - a) @ d / L
-        off = np.abs(q - a - np.outer(s, d)).max()
-        nominal = trapezoid(a, b, self.arm).duration
-        return off < 1e-6 and duration <= 1.05 * nominal + 1e-3
+        if trapezoid(a, b, self.arm).duration > duration * 1.001 + 1e-6:
+            return False
+        lo, hi = 1e-3, 1.0
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            if trapezoid(a, b, self.arm, mid).duration > duration:
+                lo = mid
+            else:
+                hi = mid
+        ref = trapezoid(a, b, self.arm, hi)
+        qs = ref.sample(np.clip(t, 0.0, ref.duration))[0]
+        return float(np.abs(qs - q).max()) < 1e-3
 
     def _q(self):
         st = self._status
