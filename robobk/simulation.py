@@ -137,7 +137,8 @@ def _person_pending(person) -> bool:
 
 def _summary(sup, plant, meal, timeline, wall, finished) -> dict:
     mon = plant.monitor.summary()
-    fault_names = {"stall", "limit", "collision", "link_lost", "camera_lost", "estop_pressed"}
+    fault_names = {"stall", "limit", "collision", "link_lost", "camera_lost", "estop_pressed",
+                   "safety_violation"}
     faults = [{"t": round(ev.time, 4), "event": ev.name, "data": dict(ev.data)}
               for ev in sup.plant_events if ev.name in fault_names]
     fired = sup.fired

@@ -16,10 +16,11 @@ Drive model
     Unpowered drives hold by the drive train's friction (assumed).
 Checks at every step
     Joint limits (``limit`` event, the move stops), collisions between
-    unfiltered geometries (SceneGraph ``HasCollisions``; the spoon and the
-    food may touch: that is the scoop), and the runtime safety properties
+    unfiltered geometries (SceneGraph ``HasCollisions``; the food is visual
+    only, so the spoon may dip into it), and the runtime safety properties
     P10–P13 (:mod:`robobk.safety`), told the supervisor's place through
-    :meth:`DrakePlant.observe_place`.
+    :meth:`DrakePlant.observe_place`; the first breach of each raises
+    ``safety_violation`` (which the supervisor maps to u8).
 Time
     Simulated; :meth:`advance` integrates as fast as the machine allows.
 """
@@ -411,8 +412,10 @@ class DrakePlant:
             self._emit(name)
         pitch = float(self.q[1] + self.q[2] + self.q[3])
         mouth = self._head + self.person.mouth_offset
-        self.monitor.check(Sample(self.t, self.q, self.qd, self._drives, spoon, self.spoon_speed,
-                                  pitch, mouth, nominal))
+        for v in self.monitor.check(Sample(self.t, self.q, self.qd, self._drives, spoon,
+                                           self.spoon_speed, pitch, mouth, nominal)):
+            if self.monitor.counts[v.property] == 1:      # the first breach of each property
+                self._emit("safety_violation", property=v.property, message=v.message)
         self._n += 1
         if self._n % 10 == 0:
             self.trace.append((self.t, *self.q, self.spoon_speed, float(np.linalg.norm(spoon - mouth))))

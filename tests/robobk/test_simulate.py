@@ -98,3 +98,7 @@ def test_an_unsafe_approach_fails_the_run(tmp_path, capsys):
     assert s["safety_verdict"] == "fail"
     assert [v["property"] for v in s["violations"]] == ["P12"]
     assert s["violations"][0]["place"] in ("X5", "X7")
+    # the plant reports the breach and the supervisor stops the robot
+    assert s["final_place"] == "X8" and s["drives_enabled"] is False
+    assert [f["event"] for f in s["faults"]] == ["safety_violation"]
+    assert s["faults"][0]["data"]["property"] == "P12"
