@@ -1,0 +1,617 @@
+"""CTL over the reachability graph: a parser, a checker, witnesses and counterexamples.
+
+Syntax (``parse``)::
+
+    φ ::= true | false | deadlock | NAME | expr CMP expr | enabled(NAME, …)
+        | !φ | φ & φ | φ | φ | φ -> φ | (φ)
+        | EX φ | AX φ | EX[label] φ | AX[label] φ | EF φ | AF φ | EG φ | AG φ
+        | E[φ U φ] | A[φ U φ]
+    expr ::= term (+ term)* ;  term ::= INT | NAME | INT * NAME ;  CMP ::= >= <= == != > <
+
+A bare place name ``X8`` means ``X8 >= 1``.  ``enabled(n)`` holds when a
+transition named ``n``, or any transition labelled ``n``, is enabled.  Paths
+are maximal: a path ending in a deadlock is finite, so ``EG φ`` holds in a
+deadlock where ``φ`` holds and ``AX φ`` holds vacuously there.
+
+Examples
+--------
+>>> from petri.examples import mutex_net
+>>> from petri.fast import reachability_graph
+>>> g = reachability_graph(mutex_net())
+>>> check(g, "AG !(crit1 & crit2)").holds
+True
+>>> r = check(g, "AG !crit2")
+>>> r.holds, r.trace
+(False, ['enter2'])
+>>> check(g, "EF crit1").trace
+['enter1']
+"""
+
+from __future__ import annotations
+
+import re
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from .errors import PetriError
+
+__all__ = ["CTLSyntaxError", "parse", "to_text", "sat", "check", "CheckResult", "nnf", "names_in"]
+
+UNARY = ("EX", "AX", "EF", "AF", "EG", "AG")
+
+
+class CTLSyntaxError(PetriError):
+    """A formula does not parse, or names a place or transition the net lacks.
+
+    Attributes
+    ----------
+    column : int or None
+        1-based column of the offending token.
+    """
+
+    def __init__(self, message, column=None):
+        self.column = column
+        super().__init__(message + (f" (column {column})" if column else ""))
+
+
+# ---------------------------------------------------------------- parsing
+_TOKEN = re.compile(r"\s*(?:(?P<num>\d+)|(?P<id>[A-Za-z_][A-Za-z0-9_.]*)|"
+                    r"(?P<op>->|=>|&&|\|\||>=|<=|==|!=|[!~&|()\[\],<>=+*]))")
+
+
+def _tokens(text: str):
+    pos, out = 0, []
+    text = text.rstrip()
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        if not m or m.end() == pos:
+            raise CTLSyntaxError(f"unexpected character {text[pos:].strip()[:1]!r}", pos + 1)
+        kind = m.lastgroup
+        val = m.group(kind)
+        out.append((kind, val, m.start(kind) + 1))
+        pos = m.end()
+    out.append(("end", "", len(text) + 1))
+    return out
+
+
+class _Parser:
+    def __init__(self, text):
+        self.toks = _tokens(text)
+        self.i = 0
+
+    def peek(self, k=0):
+        return self.toks[self.i + k]
+
+    def take(self, val=None):
+        tok = self.toks[self.i]
+        if val is not None and tok[1] != val:
+            found = tok[1] or "the end of the formula"
+            raise CTLSyntaxError(f"expected {val!r}, found {found!r}", tok[2])
+        self.i += 1
+        return tok
+
+    def formula(self):
+        left = self.disj()
+        if self.peek()[1] in ("->", "=>"):
+            self.take()
+            return ("imp", left, self.formula())
+        return left
+
+    def disj(self):
+        left = self.conj()
+        while self.peek()[1] in ("|", "||", "or"):
+            self.take()
+            left = ("or", left, self.conj())
+        return left
+
+    def conj(self):
+        left = self.unary()
+        while self.peek()[1] in ("&", "&&", "and"):
+            self.take()
+            left = ("and", left, self.unary())
+        return left
+
+    def unary(self):
+        kind, val, col = self.peek()
+        if val in ("!", "~", "not"):
+            self.take()
+            return ("not", self.unary())
+        if val in UNARY:
+            self.take()
+            label = None
+            if val in ("EX", "AX") and self.peek()[1] == "[":
+                self.take("[")
+                k2, label, c2 = self.take()
+                if k2 != "id":
+                    raise CTLSyntaxError(f"expected a label after {val}[, found {label!r}", c2)
+                self.take("]")
+            sub = self.unary()
+            return (val, label, sub) if val in ("EX", "AX") else (val, sub)
+        if val in ("E", "A") and self.peek(1)[1] == "[":
+            self.take()
+            self.take("[")
+            a = self.formula()
+            self.take("U")
+            b = self.formula()
+            self.take("]")
+            return ("EU" if val == "E" else "AU", a, b)
+        if val == "(":
+            self.take()
+            f = self.formula()
+            self.take(")")
+            return f
+        return self.atom()
+
+    def atom(self):
+        kind, val, col = self.peek()
+        if val in ("true", "false", "deadlock"):
+            self.take()
+            return (val,)
+        if val == "enabled" and self.peek(1)[1] == "(":
+            self.take()
+            self.take("(")
+            names = [self._name()]
+            while self.peek()[1] == ",":
+                self.take()
+                names.append(self._name())
+            self.take(")")
+            return ("enabled", tuple(names))
+        lhs = self.expr()
+        op = self.peek()[1]
+        if op in (">=", "<=", "==", "=", "!=", "<", ">"):
+            self.take()
+            rhs = self.expr()
+            return ("cmp", lhs, "==" if op == "=" else op, rhs)
+        if len(lhs[0]) == 1 and lhs[0][0][0] == 1 and lhs[1] == 0:
+            return ("cmp", lhs, ">=", ((), 1))
+        raise CTLSyntaxError(f"expected a comparison after an expression, found {op or 'the end'!r}",
+                             self.peek()[2])
+
+    def _name(self):
+        kind, val, col = self.take()
+        if kind != "id":
+            raise CTLSyntaxError(f"expected a name, found {val or 'the end'!r}", col)
+        return val
+
+    def expr(self):
+        terms, const = [], 0
+        while True:
+            kind, val, col = self.peek()
+            if kind == "num":
+                self.take()
+                if self.peek()[1] == "*":
+                    self.take()
+                    terms.append((int(val), self._name()))
+                else:
+                    const += int(val)
+            elif kind == "id" and val not in ("U",):
+                self.take()
+                terms.append((1, val))
+            else:
+                raise CTLSyntaxError(f"expected a place, a number or a formula, found "
+                                     f"{val or 'the end of the formula'!r}", col)
+            if self.peek()[1] != "+":
+                return (tuple(terms), const)
+            self.take()
+
+
+def parse(text: str, net=None):
+    """Parse a CTL formula into a tuple tree; with ``net``, check every name exists."""
+    p = _Parser(text)
+    f = p.formula()
+    if p.peek()[0] != "end":
+        kind, val, col = p.peek()
+        raise CTLSyntaxError(f"unexpected {val!r} after a complete formula", col)
+    if net is not None:
+        places, trans = names_in(f)
+        known_t = set(net.transition_names) | set(net.labels)
+        for n in sorted(places):
+            if n not in net.place_index:
+                raise CTLSyntaxError(f"unknown place {n!r} (places: {', '.join(net.place_names[:12])}"
+                                     f"{' …' if len(net.places) > 12 else ''})")
+        for n in sorted(trans):
+            if n not in known_t:
+                raise CTLSyntaxError(f"unknown transition or signal {n!r}")
+    return f
+
+
+def names_in(f):
+    """``(places, transitions_or_labels)`` a formula mentions."""
+    places, trans = set(), set()
+
+    def walk(g):
+        op = g[0]
+        if op == "cmp":
+            for side in (g[1], g[3]):
+                places.update(n for _, n in side[0])
+        elif op == "enabled":
+            trans.update(g[1])
+        elif op in ("EX", "AX"):
+            if g[1] is not None:
+                trans.add(g[1])
+            walk(g[2])
+        else:
+            for c in g[1:]:
+                if isinstance(c, tuple):
+                    walk(c)
+
+    walk(f)
+    return places, trans
+
+
+def to_text(f) -> str:
+    """A formula tree back to text (fully parenthesised where needed)."""
+    op = f[0]
+    if op in ("true", "false", "deadlock"):
+        return op
+    if op == "enabled":
+        return f"enabled({', '.join(f[1])})"
+    if op == "cmp":
+        def ex(e):
+            parts = [n if c == 1 else f"{c}*{n}" for c, n in e[0]]
+            if e[1] or not parts:
+                parts.append(str(e[1]))
+            return " + ".join(parts)
+        lhs, rhs = ex(f[1]), ex(f[3])
+        if f[2] == ">=" and rhs == "1" and len(f[1][0]) == 1 and f[1][0][0][0] == 1 and not f[1][1]:
+            return lhs
+        return f"{lhs} {f[2]} {rhs}"
+    if op == "not":
+        return f"!{_paren(f[1])}"
+    if op in ("and", "or", "imp"):
+        sym = {"and": "&", "or": "|", "imp": "->"}[op]
+        left = to_text(f[1]) if f[1][0] == op and op != "imp" else _paren(f[1])
+        return f"{left} {sym} {_paren(f[2])}"
+    if op in ("EX", "AX"):
+        lab = f"[{f[1]}]" if f[1] else ""
+        return f"{op}{lab} {_paren(f[2])}"
+    if op in UNARY:
+        return f"{op} {_paren(f[1])}"
+    if op in ("EU", "AU"):
+        return f"{op[0]}[{to_text(f[1])} U {to_text(f[2])}]"
+    raise ValueError(op)
+
+
+def _paren(f):
+    s = to_text(f)
+    return f"({s})" if f[0] in ("and", "or", "imp") or (f[0] == "cmp" and " " in s) else s
+
+
+def nnf(f, neg=False):
+    """Push negations down to atoms (CTL dualities; ``A[a U b]`` negates to
+    ``E[!b U (!a & !b)] | EG !b``)."""
+    op = f[0]
+    if op == "not":
+        return nnf(f[1], not neg)
+    if op in ("true", "false"):
+        return (("false",) if op == "true" else ("true",)) if neg else f
+    if op in ("deadlock", "enabled", "cmp"):
+        return ("not", f) if neg else f
+    if op == "imp":
+        return nnf(("or", ("not", f[1]), f[2]), neg)
+    if op in ("and", "or"):
+        if neg:
+            return ("or" if op == "and" else "and", nnf(f[1], True), nnf(f[2], True))
+        return (op, nnf(f[1]), nnf(f[2]))
+    if op in ("EX", "AX"):
+        if neg:
+            return ("AX" if op == "EX" else "EX", f[1], nnf(f[2], True))
+        return (op, f[1], nnf(f[2]))
+    dual = {"EF": "AG", "AG": "EF", "AF": "EG", "EG": "AF"}
+    if op in dual:
+        return (dual[op], nnf(f[1], True)) if neg else (op, nnf(f[1]))
+    if op == "EU":
+        if not neg:
+            return ("EU", nnf(f[1]), nnf(f[2]))
+        a, b = nnf(f[1], True), nnf(f[2], True)
+        return ("or", ("AU", b, ("and", a, b)), ("AG", b))
+    if op == "AU":
+        if not neg:
+            return ("AU", nnf(f[1]), nnf(f[2]))
+        a, b = nnf(f[1], True), nnf(f[2], True)
+        return ("or", ("EU", b, ("and", a, b)), ("EG", b))
+    raise ValueError(op)
+
+
+# ---------------------------------------------------------------- fixpoints (compiled)
+@njit(cache=True)
+def _eu(rev_off, rev_src, a, b):
+    n = a.shape[0]
+    z = b.copy()
+    stack = np.empty(n, dtype=np.int64)
+    top = 0
+    for s in range(n):
+        if z[s]:
+            stack[top] = s
+            top += 1
+    while top > 0:
+        top -= 1
+        s = stack[top]
+        for k in range(rev_off[s], rev_off[s + 1]):
+            p = rev_src[k]
+            if not z[p] and a[p]:
+                z[p] = True
+                stack[top] = p
+                top += 1
+    return z
+
+
+@njit(cache=True)
+def _eg(offsets, dst, rev_off, rev_src, a):
+    """Greatest fixpoint Z = a ∧ (EX Z ∨ deadlock) by successor counting."""
+    n = a.shape[0]
+    z = a.copy()
+    cnt = np.zeros(n, dtype=np.int64)
+    for s in range(n):
+        for k in range(offsets[s], offsets[s + 1]):
+            if a[dst[k]]:
+                cnt[s] += 1
+    stack = np.empty(n, dtype=np.int64)
+    top = 0
+    for s in range(n):
+        if z[s] and cnt[s] == 0 and offsets[s + 1] > offsets[s]:
+            z[s] = False
+            stack[top] = s
+            top += 1
+    while top > 0:
+        top -= 1
+        s = stack[top]
+        for k in range(rev_off[s], rev_off[s + 1]):
+            p = rev_src[k]
+            cnt[p] -= 1
+            if z[p] and cnt[p] == 0:
+                z[p] = False
+                stack[top] = p
+                top += 1
+    return z
+
+
+# ---------------------------------------------------------------- evaluation
+class _Ctx:
+    def __init__(self, g):
+        self.g = g
+        self.n = g.num_states
+        self.src = g.sources()
+        order = np.argsort(g.dst, kind="stable")
+        self.rev_src = self.src[order]
+        self.rev_off = np.zeros(self.n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(g.dst, minlength=self.n), out=self.rev_off[1:])
+        self.memo = {}
+        net = g.net
+        self.label_of = np.array([t.signal for t in net.transitions], dtype=object)
+
+    def trans_ids(self, name):
+        net = self.g.net
+        ids = [i for i, t in enumerate(net.transitions) if t.name == name or t.label == name]
+        return np.array(ids, dtype=np.int64)
+
+    def edge_mask(self, label):
+        if label is None:
+            return None
+        return np.isin(self.g.trans, self.trans_ids(label))
+
+    def ex(self, z, label=None):
+        ok = z[self.g.dst]
+        m = self.edge_mask(label)
+        if m is not None:
+            ok = ok & m
+        return np.bincount(self.src[ok], minlength=self.n) > 0
+
+    def sat(self, f):
+        key = f
+        if key in self.memo:
+            return self.memo[key]
+        r = self._sat(f)
+        self.memo[key] = r
+        return r
+
+    def _sat(self, f):
+        op, g, n = f[0], self.g, self.n
+        if op == "true":
+            return np.ones(n, bool)
+        if op == "false":
+            return np.zeros(n, bool)
+        if op == "deadlock":
+            return g.out_degree() == 0
+        if op == "enabled":
+            ids = np.concatenate([self.trans_ids(x) for x in f[1]])
+            ok = np.isin(g.trans, ids)
+            return np.bincount(self.src[ok], minlength=n) > 0
+        if op == "cmp":
+            lhs, rhs = self._expr(f[1]), self._expr(f[3])
+            return {">=": np.greater_equal, "<=": np.less_equal, "==": np.equal,
+                    "!=": np.not_equal, ">": np.greater, "<": np.less}[f[2]](lhs, rhs)
+        if op == "not":
+            return ~self.sat(f[1])
+        if op == "and":
+            return self.sat(f[1]) & self.sat(f[2])
+        if op == "or":
+            return self.sat(f[1]) | self.sat(f[2])
+        if op == "imp":
+            return ~self.sat(f[1]) | self.sat(f[2])
+        if op == "EX":
+            return self.ex(self.sat(f[2]), f[1])
+        if op == "AX":
+            return ~self.ex(~self.sat(f[2]), f[1])
+        if op == "EU":
+            return _eu(self.rev_off, self.rev_src, self.sat(f[1]), self.sat(f[2]))
+        if op == "EF":
+            return _eu(self.rev_off, self.rev_src, np.ones(n, bool), self.sat(f[1]))
+        if op == "AG":
+            return ~_eu(self.rev_off, self.rev_src, np.ones(n, bool), ~self.sat(f[1]))
+        if op == "EG":
+            return _eg(g.offsets, g.dst, self.rev_off, self.rev_src, self.sat(f[1]))
+        if op == "AF":
+            return ~_eg(g.offsets, g.dst, self.rev_off, self.rev_src, ~self.sat(f[1]))
+        if op == "AU":
+            a, b = self.sat(f[1]), self.sat(f[2])
+            bad = _eu(self.rev_off, self.rev_src, ~b, ~a & ~b)
+            return ~(bad | _eg(g.offsets, g.dst, self.rev_off, self.rev_src, ~b))
+        raise ValueError(f"unknown operator {op!r}")
+
+    def _expr(self, e):
+        out = np.full(self.n, e[1], dtype=np.int64)
+        for c, name in e[0]:
+            out += c * self.g.tokens(name)
+        return out
+
+
+def sat(g, formula) -> np.ndarray:
+    """Boolean vector over the states of ``g``: where ``formula`` holds."""
+    f = parse(formula, g.net) if isinstance(formula, str) else formula
+    return _Ctx(g).sat(f)
+
+
+# ---------------------------------------------------------------- witnesses
+@dataclass
+class CheckResult:
+    """The verdict at the initial state with an explanation.
+
+    Attributes
+    ----------
+    holds : bool
+    trace : list of str
+        Transitions of a counterexample (when the formula fails) or a witness
+        (when an existential formula holds); empty when nothing needs showing.
+    states : list of int
+        The states visited along ``trace`` (one more than transitions).
+    loop_start : int or None
+        For a lasso, the index in ``states`` where the repeated cycle starts
+        (the last state equals ``states[loop_start]``).
+    kind : str or None
+        ``"counterexample"``, ``"witness"`` or ``None``.
+    """
+
+    holds: bool
+    trace: list = field(default_factory=list)
+    states: list = field(default_factory=list)
+    loop_start: int | None = None
+    kind: str | None = None
+
+
+class _Path:
+    def __init__(self, start):
+        self.states = [start]
+        self.trans = []
+        self.loop = None
+
+    def extend(self, steps):
+        for t, d in steps:
+            self.trans.append(t)
+            self.states.append(d)
+
+
+def _bfs_path(ctx, s, allowed, target):
+    """Shortest path from ``s`` through ``allowed`` states to a ``target`` state."""
+    g = ctx.g
+    if target[s]:
+        return []
+    prev = {s: None}
+    q = deque([s])
+    while q:
+        u = q.popleft()
+        for k in range(g.offsets[u], g.offsets[u + 1]):
+            v = int(g.dst[k])
+            if v in prev:
+                continue
+            if not (allowed[v] or target[v]):
+                continue
+            prev[v] = (u, int(g.trans[k]))
+            if target[v]:
+                steps = []
+                while prev[v] is not None:
+                    u2, t = prev[v]
+                    steps.append((t, v))
+                    v = u2
+                return steps[::-1]
+            q.append(v)
+    return None
+
+
+def _explain(ctx, f, s, path):
+    """Append to ``path`` a witness of ``f`` from state ``s`` (assumes ``s ⊨ f``)."""
+    op = f[0]
+    g = ctx.g
+    if op in ("true", "false", "deadlock", "enabled", "cmp", "not"):
+        return
+    if op == "or":
+        _explain(ctx, f[1] if ctx.sat(f[1])[s] else f[2], s, path)
+        return
+    if op == "and":
+        for sub in (f[1], f[2]):
+            if sub[0] in ("EX", "EF", "EU", "EG", "or", "and"):
+                before = len(path.trans)
+                _explain(ctx, sub, s, path)
+                if len(path.trans) > before or path.loop is not None:
+                    return
+        return
+    if op == "EX":
+        z = ctx.sat(f[2])
+        m = ctx.edge_mask(f[1])
+        for k in range(g.offsets[s], g.offsets[s + 1]):
+            d = int(g.dst[k])
+            if z[d] and (m is None or m[k]):
+                path.extend([(int(g.trans[k]), d)])
+                _explain(ctx, f[2], d, path)
+                return
+        return
+    if op in ("EF", "EU"):
+        allowed = np.ones(ctx.n, bool) if op == "EF" else ctx.sat(f[1])
+        target = ctx.sat(f[1] if op == "EF" else f[2])
+        if s == 0 and op == "EF":
+            hits = np.flatnonzero(target)
+            d = int(hits[0])
+            p = g.path_to(d)
+            steps = [(int(g.pred_t[v]), v) for v in p[1:]]
+        else:
+            steps = _bfs_path(ctx, s, allowed, target) or []
+        path.extend(steps)
+        _explain(ctx, f[1] if op == "EF" else f[2], path.states[-1], path)
+        return
+    if op == "EG":
+        z = ctx.sat(f)
+        seen = {s: len(path.states) - 1}
+        cur = s
+        while True:
+            nxt = None
+            for k in range(g.offsets[cur], g.offsets[cur + 1]):
+                d = int(g.dst[k])
+                if z[d]:
+                    nxt = (int(g.trans[k]), d)
+                    if d in seen:
+                        break
+            if nxt is None:
+                return  # a deadlock ends the maximal path
+            path.extend([nxt])
+            if nxt[1] in seen:
+                path.loop = seen[nxt[1]]
+                return
+            seen[nxt[1]] = len(path.states) - 1
+            cur = nxt[1]
+    # universal operators: nothing finite to show
+
+
+def check(g, formula) -> CheckResult:
+    """Check ``formula`` at the initial state of ``g`` and explain the verdict.
+
+    A failed formula gets a counterexample (a witness of its negation in
+    negation normal form: ``AG φ`` fails along a shortest path to a ``¬φ``
+    state, ``AF φ`` along a lasso or a path to a deadlock that avoids ``φ``);
+    a holding existential formula gets a witness.
+    """
+    f = parse(formula, g.net) if isinstance(formula, str) else formula
+    ctx = _Ctx(g)
+    holds = bool(ctx.sat(f)[0])
+    target = nnf(f) if holds else nnf(f, True)
+    path = _Path(0)
+    _explain(ctx, target, 0, path)
+    names = g.net.transition_names
+    kind = None
+    if path.trans or path.loop is not None:
+        kind = "witness" if holds else "counterexample"
+    elif not holds:
+        kind = "counterexample"
+    return CheckResult(holds, [names[t] for t in path.trans], path.states, path.loop, kind)

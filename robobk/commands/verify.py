@@ -1,0 +1,142 @@
+"""``robobk verify NET``: model-check a net against its properties and write a report.
+
+Exit status: 0 every property holds (and the cross-check agrees), 1 a
+property fails or the cross-check disagrees, 2 bad input, 3 the state limit
+was reached.  ``robobk verify model`` runs the arm-model checks instead.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+EXIT_LIMIT = 3
+
+
+def register(sub):
+    p = sub.add_parser("verify", help="model-check a net (YAML or PNML) against CTL properties; "
+                                      "write report.html/.md/.json",
+                       description=__doc__.split("\n\n")[0])
+    p.add_argument("net", help="net file (.yaml or .pnml), or 'model' for the arm-model checks")
+    p.add_argument("--properties", metavar="FILE",
+                   help="property file (default: NAME.properties.yaml beside the net)")
+    p.add_argument("--compose", metavar="NET", action="append", default=[],
+                   help="compose with this net on shared signal labels (repeatable)")
+    p.add_argument("--portions", type=int, metavar="K",
+                   help="initial tokens of place 'bowl' (the composed model's k portions)")
+    p.add_argument("--initial", metavar="PLACE=K", action="append", default=[],
+                   help="override a place's initial tokens (repeatable)")
+    p.add_argument("--out", metavar="DIR", default="verification-report",
+                   help="report directory (default: %(default)s)")
+    p.add_argument("--json", action="store_true", help="also print report.json on stdout")
+    p.add_argument("--cross-check", choices=["spin"], help="compare state count and deadlock "
+                                                            "verdict with SPIN")
+    p.add_argument("--max-states", type=int, default=5_000_000, metavar="N",
+                   help="stop after N reachable markings (default: %(default)s)")
+    p.add_argument("--progress", action="store_true", help="progress line on stderr")
+    p.set_defaults(func=run)
+
+
+def _default_properties(net_path: Path) -> Path | None:
+    name = net_path.name
+    for suffix in (".net.yaml", ".net.yml", ".yaml", ".yml", ".pnml", ".xml"):
+        if name.endswith(suffix):
+            cand = net_path.with_name(name[: -len(suffix)] + ".properties.yaml")
+            return cand if cand.exists() else None
+    return None
+
+
+def _model(args) -> int:
+    try:
+        from verification.model import run_model_verification
+    except ImportError as exc:
+        print(f"robobk verify model: error: the arm-model checks are not available ({exc})",
+              file=sys.stderr)
+        return 2
+    return int(run_model_verification(args.out, as_json=args.json) or 0)
+
+
+def _fail(msg) -> int:
+    print(f"robobk verify: error: {msg}", file=sys.stderr)
+    return 2
+
+
+def run(args) -> int:
+    if args.net == "model" and not Path("model").exists():
+        return _model(args)
+    from petri.compose import product, with_initial
+    from petri.errors import StateSpaceLimit
+    from petri.io import load_net
+    from verification.netcheck import verify_net
+    from verification.properties import load_properties
+    from verification.report import write_report
+
+    if args.max_states is not None and args.max_states < 1:
+        return _fail(f"--max-states expects a positive integer, found {args.max_states}")
+    if args.portions is not None and args.portions < 0:
+        return _fail(f"--portions expects a non-negative integer, found {args.portions}")
+    changes = {}
+    for item in args.initial:
+        name, sep, val = item.partition("=")
+        if not sep or not val.strip().isdigit():
+            return _fail(f"--initial expects PLACE=K with K a non-negative integer, found {item!r}")
+        changes[name.strip()] = int(val)
+    if args.portions is not None:
+        changes["bowl"] = args.portions
+    path = Path(args.net)
+    net = load_net(path)
+    if args.compose:
+        parts = [net] + [load_net(p) for p in args.compose]
+        net = product(*parts)
+    if changes:
+        net = with_initial(net, changes)
+    prop_path = Path(args.properties) if args.properties else _default_properties(path)
+    props = load_properties(prop_path, net) if prop_path else None
+    try:
+        rep = verify_net(net, props, max_states=args.max_states, source=str(path),
+                         progress=True if args.progress else None)
+    except StateSpaceLimit as exc:
+        print(f"robobk verify: {args.net}: {exc}", file=sys.stderr)
+        return EXIT_LIMIT
+    if args.compose:
+        rep["composed_with"] = list(args.compose)
+    if changes:
+        rep["initial_overrides"] = changes
+    agree = True
+    if args.cross_check == "spin" and rep["bounded"]:
+        from verification.spin import cross_check
+
+        cc = cross_check(net, rep["states"], rep["behaviour"]["deadlocks"] > 0,
+                         bounds=list(rep["behaviour"]["place_bounds"].values()))
+        rep["cross_check"] = cc
+        agree = cc["agree"]
+        if not agree:
+            print(f"robobk verify: CROSS-CHECK MISMATCH with SPIN: states {cc['their_states']} "
+                  f"(ours {cc['our_states']}), deadlock {cc['their_deadlock']} "
+                  f"(ours {cc['our_deadlock']})", file=sys.stderr)
+    out = write_report(rep, net, args.out)
+    if args.json:
+        print(json.dumps(rep, indent=2, default=str))
+    else:
+        _print_text(rep, out)
+    return 0 if rep["all_hold"] and agree else 1
+
+
+def _print_text(rep, out):
+    w = print
+    if rep["bounded"]:
+        w(f"net {rep['net']!r}: {rep['states']:,} reachable markings, {rep['edges']:,} edges")
+    else:
+        w(f"net {rep['net']!r}: UNBOUNDED ({', '.join(rep['unbounded_places'])})")
+    for r in rep["properties"]:
+        mark = "holds" if r["holds"] else "FAILS"
+        w(f"  {r['id']:<4} {mark:<6} {r['text'][:90]}")
+        if not r["holds"] and r.get("trace") is not None:
+            loop = f" (loops back to step {r['loop_start']})" if r.get("loop_start") is not None else ""
+            w(f"       counterexample: {' '.join(r['trace']) or '(the initial marking)'}{loop}")
+    if rep.get("cross_check"):
+        cc = rep["cross_check"]
+        w(f"  SPIN: {cc['their_states']:,} states, deadlock {cc['their_deadlock']}: "
+          f"{'agrees' if cc['agree'] else 'MISMATCH'}")
+    w(f"report: {out / 'report.html'}")

@@ -1,0 +1,202 @@
+"""Write a verification report: ``report.json``, ``report.md`` and a self-contained ``report.html``.
+
+The HTML page embeds the net drawn by Graphviz (``dot -Tsvg``) and, for every
+failed property, the net again with the counterexample's places and
+transitions highlighted, followed by the trace step by step with the marking
+after each step.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+from petri.io import to_dot
+
+__all__ = ["write_report", "render_markdown", "render_html", "svg"]
+
+
+def svg(dot_source: str) -> str:
+    """Render DOT to an inline SVG element with the ``dot`` binary.
+
+    Raises
+    ------
+    RuntimeError
+        When Graphviz is not installed (the report would not be complete).
+    """
+    exe = shutil.which("dot")
+    if exe is None:
+        raise RuntimeError("Graphviz 'dot' not found: install the Debian package graphviz")
+    out = subprocess.run([exe, "-Tsvg"], input=dot_source, capture_output=True, text=True,
+                         timeout=120)
+    if out.returncode != 0:
+        raise RuntimeError(f"dot failed: {out.stderr.strip()[:300]}")
+    text = out.stdout
+    i = text.find("<svg")
+    return re.sub(r"<!--.*?-->", "", text[i:], flags=re.S) if i >= 0 else text
+
+
+def _fmt_marking(m: dict) -> str:
+    return " + ".join(k if v == 1 else f"{v}·{k}" for k, v in m.items()) or "∅"
+
+
+def _steps(row):
+    """``(step, transition, marking after)`` triples of a property's trace."""
+    ms = row.get("markings") or []
+    out = [(0, "(initial)", _fmt_marking(ms[0]) if ms else "")]
+    for i, t in enumerate(row.get("trace") or []):
+        out.append((i + 1, t, _fmt_marking(ms[i + 1]) if i + 1 < len(ms) else ""))
+    return out
+
+
+def _verdict(row):
+    return "holds" if row["holds"] else "FAILS"
+
+
+def render_markdown(rep: dict) -> str:
+    L = [f"# Verification of net `{rep['net']}`", ""]
+    if rep.get("file"):
+        L.append(f"Net file: `{rep['file']}`" + (f"; properties: `{rep['properties_file']}`"
+                                                  if rep.get("properties_file") else ""))
+        L.append("")
+    L.append(f"{rep['places']} places, {rep['transitions']} transitions.")
+    if not rep["bounded"]:
+        L += ["", f"**Unbounded**: places {', '.join(rep['unbounded_places'])} grow without limit "
+              f"(pumping sequence: {' '.join(rep['unbounded_trace'])})."]
+    else:
+        L.append(f"Reachable markings: {rep['states']:,}; edges: {rep['edges']:,}.")
+    if rep.get("cross_check"):
+        cc = rep["cross_check"]
+        L += ["", f"Cross-check with {cc['tool']}: states {cc['their_states']:,} (ours "
+              f"{cc['our_states']:,}), deadlock {cc['their_deadlock']} (ours {cc['our_deadlock']}): "
+              f"**{'agree' if cc['agree'] else 'MISMATCH'}**."]
+    L += ["", "## Properties", "", "| id | property | formula | verdict |", "|---|---|---|---|"]
+    for r in rep["properties"]:
+        L.append(f"| {r['id']} | {r['text']} | `{r['formula']}` | {_verdict(r)} |")
+    for r in rep["properties"]:
+        if r.get("trace") or not r["holds"]:
+            kind = r.get("kind") or ("counterexample" if not r["holds"] else "witness")
+            L += ["", f"### {r['id']}: {kind}", ""]
+            if r.get("structural_invariant") is False:
+                L.append("The listed places do not form a P-invariant (structural check).")
+            L += ["| step | transition | marking after |", "|---|---|---|"]
+            for i, t, m in _steps(r):
+                L.append(f"| {i} | {t} | {m} |")
+            if r.get("loop_start") is not None:
+                L.append(f"\nThe path loops back to step {r['loop_start']} (a lasso).")
+    if rep.get("behaviour"):
+        b = rep["behaviour"]
+        L += ["", "## Behaviour", "", "| property | value |", "|---|---|"]
+        for k in ("deadlocks", "bound", "safe", "quasi_live", "live", "reversible", "home_states",
+                  "terminal_components"):
+            L.append(f"| {k} | {b[k]} |")
+        if b["dead_transitions"]:
+            L.append(f"| dead transitions | {', '.join(b['dead_transitions'])} |")
+        if b["first_deadlock"] is not None:
+            L.append(f"| first deadlock reached by | {' '.join(b['first_deadlock']) or '(initial)'} |")
+    if rep.get("structural"):
+        s = rep["structural"]
+        L += ["", "## Structure", ""]
+        L.append(f"Free choice: {s['free_choice']}; state machine: {s['state_machine']}; "
+                 f"marked graph: {s['marked_graph']}; structurally bounded (covered by P-invariants): "
+                 f"{s['structurally_bounded']}.")
+        for key, title in (("p_invariants", "P-invariants"), ("t_invariants", "T-invariants")):
+            L += ["", f"{title}:"]
+            v = s[key]
+            if isinstance(v, str):
+                L.append(f"- {v}")
+            else:
+                L += [f"- {' + '.join(n if w == 1 else f'{w}·{n}' for n, w in inv.items())}" for inv in v]
+                if not v:
+                    L.append("- none")
+        for key, title in (("siphons", "Minimal siphons"), ("traps", "Minimal traps")):
+            v = s[key]
+            L += ["", f"{title}: " + (v if isinstance(v, str) else
+                                       "; ".join("{" + ", ".join(x) + "}" for x in v) or "none")]
+        if s.get("commoner"):
+            c = s["commoner"]
+            L += ["", f"Commoner's condition (every minimal siphon holds a marked trap): "
+                  f"{c['holds']}" + (f"; the net is free choice, so it is live: {c['live']}"
+                                     if c["free_choice"] else "")]
+    L += ["", "## Timings", "", "| step | seconds |", "|---|---|"]
+    for k, v in rep["timings"].items():
+        L.append(f"| {k} | {v:.3f} |")
+    return "\n".join(L) + "\n"
+
+
+CSS = """body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1100px;color:#222}
+table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #bbb;padding:.25em .6em;
+text-align:left;vertical-align:top}th{background:#eee}.ok{color:#1e7d32;font-weight:bold}
+.fail{color:#c0392b;font-weight:bold}code{background:#f4f4f4;padding:0 .2em}
+.net svg{max-width:100%;height:auto}"""
+
+
+def render_html(rep: dict, net) -> str:
+    e = html.escape
+    H = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>Verification of "
+         f"{e(rep['net'])}</title><style>{CSS}</style></head><body>",
+         f"<h1>Verification of net <code>{e(rep['net'])}</code></h1>"]
+    if rep.get("file"):
+        H.append(f"<p>Net file <code>{e(str(rep['file']))}</code>"
+                 + (f", properties <code>{e(str(rep['properties_file']))}</code>"
+                    if rep.get("properties_file") else "") + "</p>")
+    if rep["bounded"]:
+        H.append(f"<p>{rep['places']} places, {rep['transitions']} transitions; "
+                 f"<b>{rep['states']:,}</b> reachable markings, {rep['edges']:,} edges.</p>")
+    else:
+        H.append(f"<p class='fail'>Unbounded: {e(', '.join(rep['unbounded_places']))}</p>")
+    if rep.get("cross_check"):
+        cc = rep["cross_check"]
+        cls = "ok" if cc["agree"] else "fail"
+        H.append(f"<p>Cross-check with {e(cc['tool'])}: states {cc['their_states']:,} "
+                 f"(ours {cc['our_states']:,}), deadlock {cc['their_deadlock']} (ours "
+                 f"{cc['our_deadlock']}): <span class='{cls}'>{'agree' if cc['agree'] else 'MISMATCH'}"
+                 "</span></p>")
+    H.append("<h2>The net</h2><div class='net'>" + svg(to_dot(net)) + "</div>")
+    H.append("<h2>Properties</h2><table><tr><th>id</th><th>property</th><th>formula</th>"
+             "<th>verdict</th></tr>")
+    for r in rep["properties"]:
+        cls = "ok" if r["holds"] else "fail"
+        H.append(f"<tr><td><a href='#{e(r['id'])}'>{e(r['id'])}</a></td><td>{e(r['text'])}</td>"
+                 f"<td><code>{e(r['formula'])}</code></td><td class='{cls}'>{_verdict(r)}</td></tr>")
+    H.append("</table>")
+    for r in rep["properties"]:
+        if not (r.get("trace") or not r["holds"]):
+            continue
+        kind = r.get("kind") or ("counterexample" if not r["holds"] else "witness")
+        H.append(f"<h3 id='{e(r['id'])}'>{e(r['id'])}: {e(kind)}</h3>")
+        if r.get("structural_invariant") is False:
+            H.append("<p class='fail'>The listed places do not form a P-invariant.</p>")
+        if r.get("trace"):
+            places = set()
+            for m in r.get("markings") or []:
+                places |= set(m)
+            H.append("<div class='net'>" + svg(to_dot(net, highlight_places=places,
+                                                      highlight_transitions=set(r["trace"])))
+                     + "</div>")
+        H.append("<table><tr><th>step</th><th>transition</th><th>marking after</th></tr>")
+        for i, t, m in _steps(r):
+            H.append(f"<tr><td>{i}</td><td>{e(t)}</td><td>{e(m)}</td></tr>")
+        H.append("</table>")
+        if r.get("loop_start") is not None:
+            H.append(f"<p>The path loops back to step {r['loop_start']} (a lasso).</p>")
+    md = render_markdown(rep)
+    rest = md.split("## Behaviour", 1)
+    if len(rest) == 2:
+        H.append("<h2>Behaviour, structure, timings</h2><pre>" + e("## Behaviour" + rest[1]) + "</pre>")
+    H.append("</body></html>")
+    return "\n".join(H) + "\n"
+
+
+def write_report(rep: dict, net, out_dir) -> Path:
+    """Write the three files into ``out_dir`` (created if needed); returns the directory."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "report.json").write_text(json.dumps(rep, indent=2, default=str) + "\n", encoding="utf-8")
+    (out / "report.md").write_text(render_markdown(rep), encoding="utf-8")
+    (out / "report.html").write_text(render_html(rep, net), encoding="utf-8")
+    return out
