@@ -10,10 +10,11 @@ from .core import Action, ActionContext, BindingError, Supervisor
 from .invariants import broken_invariants, p_invariant_basis
 from .log import JsonlLog, MemoryLog, read_log
 from .queue import Event, EventQueue
+from .watchdog import Watchdog
 
 __all__ = [
     "Supervisor", "Action", "ActionContext", "BindingError",
     "SupervisorConfig", "TimeoutSpec", "DEFAULT_EVENT_SIGNALS", "load_config", "SUPERVISOR_FILE",
     "Event", "EventQueue", "JsonlLog", "MemoryLog", "read_log",
-    "p_invariant_basis", "broken_invariants",
+    "p_invariant_basis", "broken_invariants", "Watchdog",
 ]

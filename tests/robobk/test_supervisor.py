@@ -309,3 +309,27 @@ def test_a_bad_configuration_names_file_and_line(tmp_path, text, where, what):
         load_config(p)
     msg = str(err.value)
     assert str(p) in msg and where in msg and what in msg
+
+
+# ---------------------------------------------------------------- watchdog
+
+def test_the_watchdog_stops_the_robot_when_the_loop_goes_quiet(feeding_net):
+    import time
+
+    from robobk.supervisor import Watchdog
+
+    plant = IdealPlant()
+    sup = Supervisor(feeding_net, plant, {p.action: Action for p in feeding_net.places})
+    drive(sup, "u1", "food_located")
+    with Watchdog(sup, timeout_s=0.05) as wd:
+        for _ in range(20):                 # a live loop keeps it quiet
+            wd.kick()
+            sup.step()
+            time.sleep(0.01)
+        assert not wd.tripped and sup.place == "X2"
+        time.sleep(0.3)                     # the loop hangs
+    assert wd.tripped
+    sup.step()
+    assert sup.place == "X8" and not plant.drives_enabled
+    fire = [r for r in sup.log.records if r["kind"] == "fire"][-1]
+    assert fire["transition"] == "u8_X2_X8" and fire["event"]["source"] == "watchdog"

@@ -9,7 +9,8 @@ import pytest
 
 MODULES = ["robobk.supervisor.core", "robobk.supervisor.queue", "robobk.supervisor.invariants",
            "robobk.supervisor.config", "robobk.supervisor.replay", "robobk.plants.base",
-           "robobk.plants.ideal", "robobk.safety", "robobk.perception", "robobk.person"]
+           "robobk.plants.ideal", "robobk.safety", "robobk.perception", "robobk.person",
+           "robobk.supervisor.watchdog"]
 
 
 @pytest.mark.parametrize("name", MODULES)
