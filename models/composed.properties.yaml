@@ -31,9 +31,9 @@ properties:
     formula: EF X6 & EF (X1 & EX[food_located] (X2 & EX[u2] (X3 & EX[u3] (X4 & EX[u4] (X5
       & EX[u5] (X6 & EX[u6] (X7 & EX[u7] X1)))))))
   - id: P7
-    text: 'Pause holds: after u10 in X1-X6 nothing reaches X5 before a new u1 (the u1 from X9
-      re-homes to X0).'
-    formula: AG ((X1 | X2 | X3 | X4 | X5 | X6) -> AX[u10] (X9 & !E[!X0 U X5]))
+    text: 'Pause holds: after u10 in X1-X6 the robot is in X9, and nothing reaches X5 before a
+      new u1.'
+    formula: AG ((X1 | X2 | X3 | X4 | X5 | X6) -> AX[u10] (X9 & !E[true U[!u1] X5]))
   - id: P8
     text: 'Nothing moves in X8 or X9: no reachable marking has X8 or X9 together with
       arm_moving, and in X8 the drives are off.'

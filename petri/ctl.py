@@ -5,11 +5,13 @@ Syntax (``parse``)::
     φ ::= true | false | deadlock | NAME | expr CMP expr | enabled(NAME, …)
         | !φ | φ & φ | φ | φ | φ -> φ | (φ)
         | EX φ | AX φ | EX[label] φ | AX[label] φ | EF φ | AF φ | EG φ | AG φ
-        | E[φ U φ] | A[φ U φ]
+        | E[φ U φ] | A[φ U φ] | E[φ U[a] φ] | E[φ U[!a] φ]
     expr ::= term (+ term)* ;  term ::= INT | NAME | INT * NAME ;  CMP ::= >= <= == != > <
 
 A bare place name ``X8`` means ``X8 >= 1``.  ``enabled(n)`` holds when a
-transition named ``n``, or any transition labelled ``n``, is enabled.  Paths
+transition named ``n``, or any transition labelled ``n``, is enabled.
+``EX[!a]`` and ``E[φ U[!a] ψ]`` restrict the steps to those not labelled
+``a`` (``[a]``: only those labelled ``a``), as in action-based CTL.  Paths
 are maximal: a path ending in a deadlock is finite, so ``EG φ`` holds in a
 deadlock where ``φ`` holds and ``AX φ`` holds vacuously there.
 
@@ -123,11 +125,7 @@ class _Parser:
             self.take()
             label = None
             if val in ("EX", "AX") and self.peek()[1] == "[":
-                self.take("[")
-                k2, label, c2 = self.take()
-                if k2 != "id":
-                    raise CTLSyntaxError(f"expected a label after {val}[, found {label!r}", c2)
-                self.take("]")
+                label = self.label_spec(val)
             sub = self.unary()
             return (val, label, sub) if val in ("EX", "AX") else (val, sub)
         if val in ("E", "A") and self.peek(1)[1] == "[":
@@ -135,8 +133,13 @@ class _Parser:
             self.take("[")
             a = self.formula()
             self.take("U")
+            label = None
+            if val == "E" and self.peek()[1] == "[":
+                label = self.label_spec("U")
             b = self.formula()
             self.take("]")
+            if label is not None:
+                return ("EU", a, b, label)
             return ("EU" if val == "E" else "AU", a, b)
         if val == "(":
             self.take()
@@ -144,6 +147,19 @@ class _Parser:
             self.take(")")
             return f
         return self.atom()
+
+    def label_spec(self, after):
+        """``[u8]`` (steps labelled u8) or ``[!u1]`` (steps not labelled u1)."""
+        self.take("[")
+        neg = False
+        if self.peek()[1] in ("!", "~"):
+            self.take()
+            neg = True
+        k2, label, c2 = self.take()
+        if k2 != "id":
+            raise CTLSyntaxError(f"expected a signal after {after}[, found {label!r}", c2)
+        self.take("]")
+        return ("!" if neg else "") + label
 
     def atom(self):
         kind, val, col = self.peek()
@@ -231,7 +247,11 @@ def names_in(f):
             trans.update(g[1])
         elif op in ("EX", "AX"):
             if g[1] is not None:
-                trans.add(g[1])
+                trans.add(g[1].lstrip("!"))
+            walk(g[2])
+        elif op == "EU" and len(g) == 4:
+            trans.add(g[3].lstrip("!"))
+            walk(g[1])
             walk(g[2])
         else:
             for c in g[1:]:
@@ -271,7 +291,8 @@ def to_text(f) -> str:
     if op in UNARY:
         return f"{op} {_paren(f[1])}"
     if op in ("EU", "AU"):
-        return f"{op[0]}[{to_text(f[1])} U {to_text(f[2])}]"
+        lab = f"[{f[3]}]" if len(f) == 4 else ""
+        return f"{op[0]}[{to_text(f[1])} U{lab} {to_text(f[2])}]"
     raise ValueError(op)
 
 
@@ -303,6 +324,9 @@ def nnf(f, neg=False):
     dual = {"EF": "AG", "AG": "EF", "AF": "EG", "EG": "AF"}
     if op in dual:
         return (dual[op], nnf(f[1], True)) if neg else (op, nnf(f[1]))
+    if op == "EU" and len(f) == 4:
+        g = ("EU", nnf(f[1]), nnf(f[2]), f[3])
+        return ("not", g) if neg else g
     if op == "EU":
         if not neg:
             return ("EU", nnf(f[1]), nnf(f[2]))
@@ -333,6 +357,29 @@ def _eu(rev_off, rev_src, a, b):
         for k in range(rev_off[s], rev_off[s + 1]):
             p = rev_src[k]
             if not z[p] and a[p]:
+                z[p] = True
+                stack[top] = p
+                top += 1
+    return z
+
+
+@njit(cache=True)
+def _eu_masked(rev_off, rev_src, rev_ok, a, b):
+    """E[a U b] along the edges with ``rev_ok`` (indexed like ``rev_src``)."""
+    n = a.shape[0]
+    z = b.copy()
+    stack = np.empty(n, dtype=np.int64)
+    top = 0
+    for s in range(n):
+        if z[s]:
+            stack[top] = s
+            top += 1
+    while top > 0:
+        top -= 1
+        s = stack[top]
+        for k in range(rev_off[s], rev_off[s + 1]):
+            p = rev_src[k]
+            if rev_ok[k] and not z[p] and a[p]:
                 z[p] = True
                 stack[top] = p
                 top += 1
@@ -376,6 +423,7 @@ class _Ctx:
         self.n = g.num_states
         self.src = g.sources()
         order = np.argsort(g.dst, kind="stable")
+        self.rev_order = order
         self.rev_src = self.src[order]
         self.rev_off = np.zeros(self.n + 1, dtype=np.int64)
         np.cumsum(np.bincount(g.dst, minlength=self.n), out=self.rev_off[1:])
@@ -391,6 +439,8 @@ class _Ctx:
     def edge_mask(self, label):
         if label is None:
             return None
+        if label.startswith("!"):
+            return ~np.isin(self.g.trans, self.trans_ids(label[1:]))
         return np.isin(self.g.trans, self.trans_ids(label))
 
     def ex(self, z, label=None):
@@ -436,6 +486,9 @@ class _Ctx:
             return self.ex(self.sat(f[2]), f[1])
         if op == "AX":
             return ~self.ex(~self.sat(f[2]), f[1])
+        if op == "EU" and len(f) == 4:
+            ok = self.edge_mask(f[3])[self.rev_order]
+            return _eu_masked(self.rev_off, self.rev_src, ok, self.sat(f[1]), self.sat(f[2]))
         if op == "EU":
             return _eu(self.rev_off, self.rev_src, self.sat(f[1]), self.sat(f[2]))
         if op == "EF":
@@ -558,6 +611,8 @@ def _explain(ctx, f, s, path):
                 _explain(ctx, f[2], d, path)
                 return
         return
+    if op == "EU" and len(f) == 4:
+        return  # witnesses of action-restricted until are not drawn
     if op in ("EF", "EU"):
         allowed = np.ones(ctx.n, bool) if op == "EF" else ctx.sat(f[1])
         target = ctx.sat(f[1] if op == "EF" else f[2])

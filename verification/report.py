@@ -15,26 +15,27 @@ import shutil
 import subprocess
 from pathlib import Path
 
+from petri.errors import PetriError
 from petri.io import to_dot
 
 __all__ = ["write_report", "render_markdown", "render_html", "svg"]
 
 
-def svg(dot_source: str) -> str:
-    """Render DOT to an inline SVG element with the ``dot`` binary.
+def svg(dot_source: str, engine: str = "dot") -> str:
+    """Render DOT to an inline SVG element with Graphviz (``dot``, or ``sfdp`` for big nets).
 
     Raises
     ------
     RuntimeError
         When Graphviz is not installed (the report would not be complete).
     """
-    exe = shutil.which("dot")
+    exe = shutil.which(engine)
     if exe is None:
-        raise RuntimeError("Graphviz 'dot' not found: install the Debian package graphviz")
+        raise PetriError(f"Graphviz {engine!r} not found: install the Debian package graphviz")
     out = subprocess.run([exe, "-Tsvg"], input=dot_source, capture_output=True, text=True,
                          timeout=120)
     if out.returncode != 0:
-        raise RuntimeError(f"dot failed: {out.stderr.strip()[:300]}")
+        raise PetriError(f"{engine} failed: {out.stderr.strip()[:300]}")
     text = out.stdout
     i = text.find("<svg")
     return re.sub(r"<!--.*?-->", "", text[i:], flags=re.S) if i >= 0 else text
@@ -135,8 +136,13 @@ text-align:left;vertical-align:top}th{background:#eee}.ok{color:#1e7d32;font-wei
 .net svg{max-width:100%;height:auto}"""
 
 
+#: above this many transitions the layered ``dot`` layout takes minutes; ``sfdp`` takes a second
+BIG_NET = 60
+
+
 def render_html(rep: dict, net) -> str:
     e = html.escape
+    engine = "sfdp" if len(net.transitions) > BIG_NET else "dot"
     H = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>Verification of "
          f"{e(rep['net'])}</title><style>{CSS}</style></head><body>",
          f"<h1>Verification of net <code>{e(rep['net'])}</code></h1>"]
@@ -156,7 +162,7 @@ def render_html(rep: dict, net) -> str:
                  f"(ours {cc['our_states']:,}), deadlock {cc['their_deadlock']} (ours "
                  f"{cc['our_deadlock']}): <span class='{cls}'>{'agree' if cc['agree'] else 'MISMATCH'}"
                  "</span></p>")
-    H.append("<h2>The net</h2><div class='net'>" + svg(to_dot(net)) + "</div>")
+    H.append("<h2>The net</h2><div class='net'>" + svg(to_dot(net), engine) + "</div>")
     H.append("<h2>Properties</h2><table><tr><th>id</th><th>property</th><th>formula</th>"
              "<th>verdict</th></tr>")
     for r in rep["properties"]:
@@ -176,7 +182,8 @@ def render_html(rep: dict, net) -> str:
             for m in r.get("markings") or []:
                 places |= set(m)
             H.append("<div class='net'>" + svg(to_dot(net, highlight_places=places,
-                                                      highlight_transitions=set(r["trace"])))
+                                                      highlight_transitions=set(r["trace"])),
+                                            engine)
                      + "</div>")
         H.append("<table><tr><th>step</th><th>transition</th><th>marking after</th></tr>")
         for i, t, m in _steps(r):
