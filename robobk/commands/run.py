@@ -33,6 +33,9 @@ def register(subparsers) -> None:
     p.add_argument("--camera", action="store_true", help="render the twin's camera images")
     p.add_argument("--max-time", type=float, default=None, metavar="S",
                    help="wall-clock limit in seconds (default 90 per bite + 30)")
+    p.add_argument("--timeout-scale", type=float, default=1.0, metavar="F",
+                   help="multiply every place timeout by F (a slow or loaded host running "
+                        "the simulator; default 1)")
     p.add_argument("--log", metavar="FILE", default=None, help="write the JSONL log here")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.set_defaults(func=run)
@@ -73,6 +76,23 @@ def load_options(path, sim_home_q=None, arm=None):
     return opts
 
 
+def _scaled_timeouts(net, config, factor):
+    """``config`` with every place timeout (the net's or the config's) times ``factor``."""
+    from dataclasses import replace
+
+    from ..supervisor import TimeoutSpec
+
+    out = dict(config.timeouts)
+    for name in net.place_names:
+        spec = out.get(name)
+        if spec is None:
+            to = net.place(name).timeout
+            spec = TimeoutSpec(to.seconds, to.signal) if to is not None else None
+        if spec is not None:
+            out[name] = TimeoutSpec(spec.seconds * factor, spec.signal)
+    return replace(config, timeouts=out)
+
+
 def run(args) -> int:
     from petri.io import load_net
 
@@ -91,6 +111,10 @@ def run(args) -> int:
     sc = default_scenario()
     poses = load_poses(scenario=sc)
     config = load_config(None)
+    if args.timeout_scale <= 0:
+        raise RobobkError(f"--timeout-scale: expected a positive number, found {args.timeout_scale}")
+    if args.timeout_scale != 1.0:
+        config = _scaled_timeouts(net, config, args.timeout_scale)
     params = load_feeding_params(None)
     opts = load_options(args.hardware, poses["home"] if args.port == "sim" else None)
     twin = None
