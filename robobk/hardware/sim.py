@@ -15,7 +15,7 @@ Examples
 
 from __future__ import annotations
 
-import os
+import fcntl
 import shutil
 import subprocess
 import threading
@@ -43,9 +43,15 @@ def build_firmware(target: str = "sim", firmware_dir: Path = FIRMWARE_DIR) -> Pa
         if shutil.which(tool) is None:
             raise SimulatorError(f"expected {tool} on PATH, found none "
                                  f"(Debian: apt-get install {pkg}; see scripts/system-packages.txt)")
-    with _build_lock:
-        r = subprocess.run(["make", "-s", "-C", str(firmware_dir), target],
-                           capture_output=True, text=True)
+    (firmware_dir / "build").mkdir(exist_ok=True)
+    # one make at a time, across threads and processes (pytest-xdist workers share build/)
+    with _build_lock, open(firmware_dir / "build" / ".make.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            r = subprocess.run(["make", "-s", "-C", str(firmware_dir), target],
+                               capture_output=True, text=True)
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
     if r.returncode != 0:
         raise SimulatorError(f"make -C {firmware_dir} {target} failed:\n{r.stdout}{r.stderr}"
                              "\n(Debian packages: gcc-avr avr-libc simavr libsimavr-dev "
@@ -173,7 +179,3 @@ class SimFirmware:
                 self._proc.kill()
         except Exception:  # noqa: BLE001
             pass
-
-
-def _env_cpu_note() -> str:  # pragma: no cover - diagnostic helper
-    return f"{os.cpu_count()} CPUs"

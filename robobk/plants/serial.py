@@ -104,7 +104,8 @@ class SerialPlant:
         self._q_prev = None
         self._qd = np.zeros(4)
         try:
-            self.link = Link(port)
+            # the simulator may be descheduled on a loaded host: wait longer per try
+            self.link = Link(port, timeout=0.3 if self.sim is not None else 0.1)
         except Exception:
             if self.sim is not None:
                 self.sim.close()

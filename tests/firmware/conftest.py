@@ -24,7 +24,8 @@ def sim():
 
 @pytest.fixture
 def link(sim):
-    ln = Link(sim.port)
+    # generous reply timeout: on a loaded CI host the simulator process may be descheduled
+    ln = Link(sim.port, timeout=0.3)
     yield ln
     ln.close()
 

@@ -136,7 +136,8 @@ def test_nak_codes_for_bad_frames_via_raw(sim):
 def test_queue_full(ready):
     link = ready
     st = link.command(Command.STATUS)
-    results = [link.command(Command.MOVE, st["pos0"] + 400 * (k + 1), st["pos1"], st["pos2"], 0,
+    # moves of 3000 steps (~0.8 s each): the queue cannot drain while the commands go out
+    results = [link.command(Command.MOVE, st["pos0"] + 3000 * (k + 1), st["pos1"], st["pos2"], 0,
                             0, check=False) for k in range(MOVE_QUEUE + 2)]
     accepted = [r for r in results if "id" in r]
     # the queue holds MOVE_QUEUE moves besides the one being cut into segments
