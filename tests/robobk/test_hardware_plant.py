@@ -84,3 +84,38 @@ def test_abort_pin_is_estop_pressed(plant):
         plant.sim.press_abort(False)
     plant.enable_drives()
     assert plant.drives_enabled
+
+
+def test_hardware_options_file_loads_and_bad_files_name_the_line(tmp_path):
+    from robobk.commands.run import load_options
+    from robobk.errors import DataFileError
+    from robobk.hardware.sim import FIRMWARE_DIR
+
+    opts = load_options(FIRMWARE_DIR / "hardware.example.yaml")
+    assert opts.home_steps == (0, 0, 0, 0) and opts.park_steps is None
+    bad = tmp_path / "hw.yaml"
+    bad.write_text("home_on_start: true\nhoming_speed: [400, 400, 400]\n")
+    with pytest.raises(DataFileError) as e:
+        load_options(bad)
+    assert "hw.yaml, line 2" in str(e.value) and "4 values" in str(e.value)
+    bad.write_text("homing_sped: [1, 2, 3, 4]\n")
+    with pytest.raises(DataFileError) as e:
+        load_options(bad)
+    assert "unknown key 'homing_sped'" in str(e.value)
+
+
+def test_simulated_switches_sit_beyond_the_joint_limits():
+    from robobk.commands.run import load_options
+    from robobk.kinematics import default_arm
+    from robobk.poses import load_poses
+    from robobk.scenario import default_scenario
+
+    arm = default_arm()
+    home = load_poses(scenario=default_scenario())["home"]
+    opts = load_options(None, home, arm)
+    lower = angles_to_steps(arm.lower, arm)
+    home_m = angles_to_steps(home, arm)
+    for i in range(3):
+        assert opts.home_steps[i] < lower[i]                 # never reached by a valid pose
+        assert opts.sim_limit_at[i] == opts.home_steps[i] - 1 - home_m[i]
+    assert opts.park_steps == tuple(int(x) for x in home_m)

@@ -1,0 +1,9 @@
+# SerialPlant options for the real arm: `robobk run --port /dev/ttyACM0 --hardware FILE`.
+# Every key is optional (the defaults are shown).  Steps are motor steps, J1..J4.
+home_on_start: true          # home every joint when the run starts
+home_timeout_s: 30.0
+home_steps: [0, 0, 0, 0]     # motor position where each switch opens (firmware HOME_POSITION)
+homing_speed: [400, 400, 400, 0]
+homing_pulloff: [40, 40, 40, 0]
+park_steps: null             # motor steps to move to after homing, e.g. the home pose
+max_segments: 4              # firmware MOVEs per non-trapezoidal trajectory (at most 8)
