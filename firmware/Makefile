@@ -28,7 +28,7 @@ SIM_CC ?= gcc
 SIM_FLAGS := -std=gnu11 -O2 -g -Wall $(shell pkg-config --cflags simavr 2>/dev/null) -MMD -MP
 SIM_LIBS := $(shell pkg-config --libs simavr 2>/dev/null || echo -lsimavr) -lelf -lutil -lm
 
-.PHONY: all host-test sim size clean
+.PHONY: all host-test sim size clean arduino
 all: $(BUILD)/robobk.hex size
 
 $(BUILD)/avr/%.o: $(SRC)/%.cpp | $(BUILD)/avr
@@ -57,7 +57,37 @@ sim: $(BUILD)/robobk.elf $(BUILD)/robobk-sim
 $(BUILD)/robobk-sim: sim/harness.c | $(BUILD)
 	$(SIM_CC) $(SIM_FLAGS) $< -o $@ $(SIM_LIBS)
 
-$(BUILD) $(BUILD)/avr $(BUILD)/host:
+# `make arduino`: the sketch built the way the Arduino IDE builds it (Debian's
+# arduino-core-avr: the core as an archive, the core's main(), Arduino.h before the .ino).
+ARDUINO_CORE ?= /usr/share/arduino/hardware/arduino/avr
+CORE_DIR := $(ARDUINO_CORE)/cores/arduino
+ARD_FLAGS := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_UNO -DARDUINO_ARCH_AVR \
+    -DDECIMAL_DIG=__DECIMAL_DIG__ -Os -ffunction-sections -fdata-sections \
+    -I$(CORE_DIR) -I$(ARDUINO_CORE)/variants/standard
+CORE_SRCS := $(wildcard $(CORE_DIR)/*.c $(CORE_DIR)/*.cpp $(CORE_DIR)/*.S)
+CORE_OBJS := $(patsubst $(CORE_DIR)/%,$(BUILD)/arduino/core/%.o,$(CORE_SRCS))
+SKETCH_OBJS := $(patsubst $(SRC)/%.cpp,$(BUILD)/arduino/%.o,$(AVR_SRCS)) $(BUILD)/arduino/robobk.ino.o
+
+arduino: $(BUILD)/arduino/robobk.elf
+	@$(AVR_SIZE) -C --mcu=$(MCU) $< 2>/dev/null || $(AVR_SIZE) $<
+$(BUILD)/arduino/core/%.c.o: $(CORE_DIR)/%.c | $(BUILD)/arduino/core
+	avr-gcc $(ARD_FLAGS) -std=gnu11 -c $< -o $@
+$(BUILD)/arduino/core/%.cpp.o: $(CORE_DIR)/%.cpp | $(BUILD)/arduino/core
+	$(AVR_CXX) $(ARD_FLAGS) -std=gnu++11 -fno-exceptions -fno-threadsafe-statics -c $< -o $@
+$(BUILD)/arduino/core/%.S.o: $(CORE_DIR)/%.S | $(BUILD)/arduino/core
+	avr-gcc $(ARD_FLAGS) -x assembler-with-cpp -c $< -o $@
+$(BUILD)/arduino/core.a: $(CORE_OBJS)
+	avr-ar rcs $@ $^
+$(BUILD)/arduino/%.o: $(SRC)/%.cpp | $(BUILD)/arduino/core
+	$(AVR_CXX) $(ARD_FLAGS) -std=gnu++11 -fno-exceptions -fno-threadsafe-statics -c $< -o $@
+$(BUILD)/arduino/robobk.ino.cpp: robobk/robobk.ino | $(BUILD)/arduino/core
+	{ echo '#include <Arduino.h>'; echo '#line 1 "robobk.ino"'; cat $<; } > $@
+$(BUILD)/arduino/robobk.ino.o: $(BUILD)/arduino/robobk.ino.cpp
+	$(AVR_CXX) $(ARD_FLAGS) -std=gnu++11 -fno-exceptions -I$(CURDIR)/robobk -c $< -o $@
+$(BUILD)/arduino/robobk.elf: $(SKETCH_OBJS) $(BUILD)/arduino/core.a
+	$(AVR_CXX) $(AVR_LDFLAGS) $(SKETCH_OBJS) $(BUILD)/arduino/core.a -o $@ -lm
+
+$(BUILD) $(BUILD)/avr $(BUILD)/host $(BUILD)/arduino/core:
 	mkdir -p $@
 
 clean:

@@ -88,12 +88,15 @@ class SimFirmware:
     limit_at : dict
         Axis (0..2 or "X"/"Y"/"Z") -> switch position in steps: the switch is closed when
         the axis is at or beyond it in the direction of its sign.
+    elf : path, optional
+        Another firmware image (default: ``build/robobk.elf`` of the plain build).
     """
 
     def __init__(self, clock: str = "realtime", speed: float = 1.0, limit_at=None,
-                 firmware_dir: Path = FIRMWARE_DIR):
+                 firmware_dir: Path = FIRMWARE_DIR, elf=None):
         build = build_firmware("sim", firmware_dir)
-        exe, elf = build / "robobk-sim", build / "robobk.elf"
+        exe = build / "robobk-sim"
+        elf = Path(elf) if elf is not None else build / "robobk.elf"
         args = [str(exe), str(elf), "--clock", clock, "--speed", str(speed)]
         for ax, v in (limit_at or {}).items():
             args += ["--limit-at", f"{'XYZ'[ax] if isinstance(ax, int) else ax}={int(v)}"]

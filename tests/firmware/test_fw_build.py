@@ -37,3 +37,24 @@ def test_host_unit_tests_pass_under_sanitizers():
     assert "Status: SUCCESS" in r.stdout
     m = re.search(r"test cases:\s+(\d+)\s+\|\s+(\d+) passed", r.stdout)
     assert m and int(m[1]) == int(m[2]) >= 10
+
+
+def test_the_arduino_core_build_runs_the_same_firmware():
+    """Built as the Arduino IDE builds the sketch (core archive, core main), it still works."""
+    from robobk.hardware import Command, Event, Link
+    from robobk.hardware.sim import SimFirmware
+
+    build = build_firmware("arduino")
+    elf = build / "arduino" / "robobk.elf"
+    assert elf.exists()
+    with SimFirmware(limit_at={0: -20, 1: -20, 2: -20}, elf=elf) as sim:
+        with Link(sim.port, timeout=0.3) as link:
+            assert link.command(Command.PING)["tick_hz"] == 25000
+            link.command(Command.ENABLE)
+            link.command(Command.HOME, 0x0F)
+            link.wait_event(Event.HOMED, timeout=5)
+            before = sim.status().pos
+            link.command(Command.MOVE, 300, 200, 100, 50, 0)
+            link.wait_event(Event.MOVE_DONE, timeout=5)
+            after = sim.status().pos
+    assert [a - b for a, b in zip(after, before)] == [300 - 40, 200 - 40, 100 - 40, 50]
