@@ -29,6 +29,10 @@ from .protocol_gen import BAUD, PROTOCOL_VERSION, SYNC, WATCHDOG_MS, Command, Er
 
 __all__ = ["Link", "open_port"]
 
+# what a port raises when its device or connection went away (pyserial's socket:// raises
+# TypeError/AttributeError when used while being closed by the other thread)
+_PORT_ERRORS = (serial.SerialException, OSError, TypeError, AttributeError)
+
 
 def open_port(url: str, baudrate: int = BAUD, timeout: float = 0.02, exclusive: bool = True):
     """Open a pyserial port, turning failures into :mod:`robobk.hardware.errors`."""
@@ -86,6 +90,7 @@ class Link:
         self._decoder = FrameDecoder()
         self._seq = random.randrange(256)
         self._lock = threading.Lock()          # one command on the wire at a time
+        self._reopen_lock = threading.Lock()
         self._cond = threading.Condition()
         self._replies: dict[int, Ack | Nak] = {}
         self._crc_nak = False
@@ -238,20 +243,24 @@ class Link:
 
     def send_raw(self, data: bytes):
         """Write bytes as they are (tests use this to send corrupted frames)."""
-        try:
-            self._port.write(data)
-            self.stats["sent"] += 1
-        except (serial.SerialException, OSError) as exc:
-            if not self._try_reconnect():
-                raise LinkClosed(f"{self.url}: write failed: {exc}") from None
+        for attempt in range(2):
+            port = self._port
+            try:
+                port.write(data)
+                self.stats["sent"] += 1
+                return
+            except _PORT_ERRORS as exc:
+                if attempt or not self._try_reconnect(port):
+                    raise LinkClosed(f"{self.url}: write failed: {exc}") from None
 
     # -- reader --------------------------------------------------------------------------------
     def _read_loop(self):
         while not self._closed:
+            port = self._port
             try:
-                data = self._port.read(256)
-            except (serial.SerialException, OSError, TypeError, AttributeError):
-                if self._closed or not self._try_reconnect():
+                data = port.read(256)
+            except _PORT_ERRORS:
+                if self._closed or not self._try_reconnect(port):
                     time.sleep(0.05)
                 continue
             if not data:
@@ -274,22 +283,27 @@ class Link:
                         self._replies[msg.seq] = msg
                     self._cond.notify_all()
 
-    def _try_reconnect(self) -> bool:
+    def _try_reconnect(self, failed) -> bool:
+        """Reopen the URL after ``failed`` (the port object that raised) broke."""
         if not self.reconnect_enabled or self._closed:
             return False
-        try:
-            self._port.close()
-        except Exception:  # noqa: BLE001
-            pass
-        for _ in range(20):
-            if self._closed:
-                return False
+        with self._reopen_lock:
+            if self._port is not failed:       # the other thread already reopened it
+                return True
             try:
-                self._port = open_port(self.url, self.baudrate)
+                failed.close()
+            except Exception:  # noqa: BLE001 - closing a dead port
+                pass
+            for _ in range(20):
+                if self._closed:
+                    return False
+                try:
+                    self._port = open_port(self.url, self.baudrate)
+                except LinkError:
+                    time.sleep(0.1)
+                    continue
                 self._decoder.reset()
                 self.stats["reconnects"] += 1
                 return True
-            except LinkError:
-                time.sleep(0.1)
         return False
 

@@ -110,3 +110,40 @@ def test_frames_written_start_with_sync():
     finally:
         os.close(master)
         os.close(slave)
+
+
+def test_link_reconnects_when_the_port_drops():
+    """A TCP peer that drops the connection: the link reopens the URL and carries on."""
+    srv = socket.socket()
+    srv.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(2)
+    port = srv.getsockname()[1]
+    served = []
+
+    def serve(conn, max_pings):
+        dec = FrameDecoder()
+        with conn:
+            while len(served) < max_pings:
+                data = conn.recv(256)
+                if not data:
+                    return
+                for seq, payload in dec.feed(data):
+                    if payload[:1] == bytes([Command.PING]):
+                        served.append(seq)
+                        conn.sendall(encode_frame(seq, bytes([0x40, Command.PING, 1, 0, 1, 0xA8, 0x61])))
+
+    def peer():
+        conn, _ = srv.accept()
+        serve(conn, 1)              # answer the handshake, then hang up
+        conn2, _ = srv.accept()
+        serve(conn2, 10)
+
+    threading.Thread(target=peer, daemon=True).start()
+    with Link(f"socket://127.0.0.1:{port}", heartbeat=None, timeout=0.2) as link:
+        deadline = time.monotonic() + 5
+        while link.stats["reconnects"] == 0 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert link.stats["reconnects"] >= 1
+        assert link.command(Command.PING)["protocol"] == 1
+    srv.close()
