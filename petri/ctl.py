@@ -70,7 +70,8 @@ def _tokens(text: str):
     while pos < len(text):
         m = _TOKEN.match(text, pos)
         if not m or m.end() == pos:
-            raise CTLSyntaxError(f"unexpected character {text[pos:].strip()[:1]!r}", pos + 1)
+            col = len(text) - len(text[pos:].lstrip()) + 1
+            raise CTLSyntaxError(f"unexpected character {text[pos:].strip()[:1]!r}", col)
         kind = m.lastgroup
         val = m.group(kind)
         out.append((kind, val, m.start(kind) + 1))

@@ -25,12 +25,14 @@ class SpinError(PetriError):
 
 
 def run_spin(net, *, bfs: bool = True, workdir=None, memory_mb: int = 8192,
-             timeout: float = 1800, hash_bits: int = 24, bounds=None) -> dict:
+             timeout: float = 1800, hash_bits: int = 24, bounds=None, opt: str = "-O0") -> dict:
     """Run SPIN's exhaustive safety search on ``net``.
 
     Returns ``{"states", "transitions", "deadlock", "errors", "seconds",
     "memory_mb", "command"}`` parsed from ``pan``'s output (``seconds`` is the
-    search time of ``pan`` alone; ``memory_mb`` SPIN's own total).
+    search time of ``pan`` alone; ``memory_mb`` SPIN's own total).  ``opt`` is
+    the C optimisation level: ``-O0`` compiles a big ``pan.c`` in seconds
+    where ``-O2`` takes minutes; benchmarks pass ``-O2``.
     """
     spin, cc = shutil.which("spin"), shutil.which("gcc") or shutil.which("cc")
     if spin is None:
@@ -47,7 +49,7 @@ def run_spin(net, *, bfs: bool = True, workdir=None, memory_mb: int = 8192,
         if r.returncode != 0:
             raise SpinError(f"spin -a failed: {(r.stdout + r.stderr).strip()[:400]}")
         vec = max(1024, 4 * len(net.places) + 256)
-        flags = ["-O2", "-DSAFETY", "-DNOREDUCE", f"-DMEMLIM={memory_mb}", f"-DVECTORSZ={vec}"]
+        flags = [opt, "-DSAFETY", "-DNOREDUCE", f"-DMEMLIM={memory_mb}", f"-DVECTORSZ={vec}"]
         if bfs:
             flags.append("-DBFS")
         r = subprocess.run([cc, *flags, "-o", "pan", "pan.c"], cwd=d, capture_output=True,

@@ -1,0 +1,130 @@
+"""Structural analysis: invariants checked against their definition and the state space."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from petri import Net, Place, Transition
+from petri.behaviour import behaviour, home_states, is_live
+from petri.coverability import coverability
+from petri.examples import counter_net, mutex_net, philosophers, producer_consumer
+from petri.fast import reachability_graph
+from petri.io import load_net
+from petri.structural import (StructuralLimit, commoner, is_free_choice, is_state_machine,
+                              max_trap_in, minimal_siphons, minimal_traps, p_invariants,
+                              semiflows, structural_bounds, t_invariants)
+
+FEEDING = Path(__file__).resolve().parents[2] / "models" / "feeding.net.yaml"
+MCC = Path("/work/shared/data/mcc")
+
+
+def _vec(net, d, names):
+    v = np.zeros(len(names), dtype=np.int64)
+    for k, w in d.items():
+        v[names.index(k)] = w
+    return v
+
+
+@pytest.mark.parametrize("net", [mutex_net(), philosophers(4), load_net(FEEDING),
+                                 load_net(MCC / "SharedMemory-PT-000005" / "model.pnml")],
+                         ids=lambda n: n.name)
+def test_p_invariants_are_invariant_and_minimal(net):
+    invs = p_invariants(net)
+    assert invs
+    names = list(net.place_names)
+    g = reachability_graph(net)
+    ma = g.marking_array()
+    sups = []
+    for inv in invs:
+        y = _vec(net, inv, names)
+        assert (y >= 0).all() and (y @ net.incidence == 0).all()
+        assert len(set(ma @ y)) == 1            # constant over every reachable marking
+        sups.append(frozenset(inv))
+    for a, b in [(a, b) for a in sups for b in sups if a != b]:
+        assert not a < b                           # minimal supports
+
+
+def test_feeding_one_token_invariant_holds_structurally():
+    net = load_net(FEEDING)
+    assert p_invariants(net) == [{p: 1 for p in net.place_names}]
+    assert structural_bounds(net) == [1] * len(net.places)
+
+
+def test_t_invariants_reproduce_the_marking():
+    net = mutex_net()
+    invs = t_invariants(net)
+    assert sorted(map(sorted, invs)) == [["enter1", "leave1"], ["enter2", "leave2"]]
+    for inv in invs:
+        x = _vec(net, inv, list(net.transition_names))
+        assert (net.incidence @ x == 0).all()
+
+
+def test_semiflow_limit():
+    # n independent 2-place cycles joined by one place: many semiflows
+    with pytest.raises(StructuralLimit):
+        semiflows(np.vstack([np.eye(12, dtype=np.int64), -np.eye(12, dtype=np.int64)] * 3), limit=5)
+
+
+def _is_siphon(net, s):
+    pre, post = net.pre > 0, net.post > 0
+    idx = [net.place_index[p] for p in s]
+    into = post[idx].any(axis=0)
+    out = pre[idx].any(axis=0)
+    return bool((~into | out).all())
+
+
+def test_siphons_and_traps():
+    net = philosophers(3)
+    sis, trs = minimal_siphons(net), minimal_traps(net)
+    assert sis and trs
+    for s in sis:
+        assert _is_siphon(net, s)
+        for p in s:  # minimal: dropping any place breaks the property or empties it
+            rest = [q for q in s if q != p]
+            assert not rest or not _is_siphon(net, rest) or any(set(o) < set(rest) or set(o) == set(rest)
+                                                               for o in sis)
+    rev = net.replace(transitions=[Transition(t.name, inputs=t.outputs, outputs=t.inputs)
+                                   for t in net.transitions])
+    assert sorted(map(sorted, minimal_siphons(rev))) == sorted(map(sorted, trs))
+    assert max_trap_in(net, net.place_names) == list(net.place_names)
+
+
+def test_commoner_on_free_choice_nets_matches_liveness():
+    feed = load_net(FEEDING)
+    assert is_free_choice(feed) and is_state_machine(feed)
+    c = commoner(feed)
+    g = reachability_graph(feed)
+    assert c["free_choice"] and c["holds"] and c["live"] is True
+    assert is_live(g)
+    # a free-choice net that dies: the token leaves a cycle for a sink
+    dying = Net("dying", [Place("a"), Place("b"), Place("sink")],
+                [Transition("ab", inputs=["a"], outputs=["b"]),
+                 Transition("ba", inputs=["b"], outputs=["a"]),
+                 Transition("out", inputs=["b"], outputs=["sink"])], initial={"a": 1})
+    c2 = commoner(dying)
+    assert c2["free_choice"] and not c2["holds"] and c2["live"] is False
+    assert not is_live(reachability_graph(dying))
+
+
+def test_behaviour_summary():
+    b = behaviour(reachability_graph(philosophers(3)))
+    # everybody holds the left fork, or everybody the right one
+    assert b["deadlocks"] == 2 and not b["live"] and not b["reversible"] and b["safe"]
+    assert len(b["first_deadlock"]) == 3
+    m = reachability_graph(mutex_net())
+    assert list(home_states(m)) == [0, 1, 2]
+    pc = behaviour(reachability_graph(producer_consumer(3)))
+    assert pc["bound"] == 3 and not pc["safe"]
+
+
+def test_karp_miller_reports_unbounded_places():
+    cov = coverability(counter_net())
+    assert cov["unbounded"] == ["count"] and cov["bounds"]["clock"] == 1
+    assert coverability(mutex_net())["unbounded"] == []
+    grow = Net("grow", [Place("a"), Place("b"), Place("c")],
+               [Transition("t", inputs=["a"], outputs=["a", "b"]),
+                Transition("u", inputs={"b": 2}, outputs=["c"])], initial={"a": 1})
+    assert coverability(grow)["unbounded"] == ["b", "c"]
