@@ -36,3 +36,5 @@ feeding:
   near_face_m: 0.10            # P12: within this distance of the mouth ...
   near_face_margin_m: 0.02     # (+ margin for the head's sway)
   near_face_speed_mps: 0.03    # ... every move is slowed so the spoon stays under this speed
+  via_deg: [-30.0, 110.0, -110.0, 0.0]   # waypoint between the bowl and the face: spoon level,
+                                         # clear of the face (the direct joint path passes 6 cm from it)

@@ -10,10 +10,11 @@ from ``models/scenario.yaml`` and ``models/poses.yaml``).
 action                       place   what it does, and the signal it offers
 ===========================  ======  ===================================================
 ``park``                     X0      enable the drives, move home
-``search_food``              X1      look at the bowl (``ready_to_pick``); food seen → ``food_located``
+``search_food``              X1      look at the bowl (``ready_to_pick``, via ``via_deg`` from near
+                                     the face); food seen → ``food_located``
 ``move_to_bowl``             X2      dip into the food at this bite's pick pose → ``u2``
 ``scoop``                    X3      drag and lift level to ``ready_to_pick``; loaded → ``u3``
-``search_face``              X4      ``detect`` pose, sweep J1 ±5°, ±15°…; IBVS on J1/J2
+``search_face``              X4      via ``via_deg`` to ``detect``, sweep J1 ±5°, ±15°…; IBVS on J1/J2
                                      (J4 keeps the spoon level); centred ≤ 20 px for 3 s → ``u4``
 ``approach_mouth``           X5      to the approach start, then a straight line at reduced speed
                                      to the stand-off → ``u5``
@@ -59,6 +60,7 @@ class FeedingParams:
     near_face_m: float = 0.10
     near_face_margin_m: float = 0.02
     near_face_speed_mps: float = 0.03
+    via_deg: tuple[float, float, float, float] = (-30.0, 110.0, -110.0, 0.0)
 
     def __post_init__(self):
         for k in ("ibvs_gain_rad_per_px", "ibvs_period_s", "centred_px", "sweep_dwell_s"):
@@ -193,6 +195,10 @@ class _Moves(Action):
         meal = self.meal
         return lambda q: meal.govern(trapezoid(q, target, meal.arm, meal.scale))
 
+    def to_via(self):
+        """To the waypoint between the bowl and the face (spoon level, clear of the face)."""
+        return self.to_joints(np.radians(self.meal.params.via_deg))
+
 
 class Park(_Moves):
     def start(self, ctx):
@@ -206,7 +212,7 @@ class Park(_Moves):
 class SearchFood(_Moves):
     def plan(self, ctx):
         self._looking = False
-        via = [self.to_pose("home")] if self.meal.near_face(_q(ctx)) else []
+        via = [self.to_via()] if self.meal.near_face(_q(ctx)) else []
         return via + [self.to_pose("ready_to_pick")]
 
     def done(self, ctx):
@@ -274,7 +280,7 @@ class SearchFace(_Moves):
         self._next_t = 0.0
         self._sweep = 0
         self._lost_since = None
-        return [self.to_pose("home"), self.to_pose("detect")]
+        return [self.to_via(), self.to_pose("detect")]
 
     def done(self, ctx):
         if not self._ibvs:
