@@ -127,8 +127,27 @@ def person_file(name_or_path) -> Path:
 
 def load_person(path=None) -> PersonScript:
     """Load a person script (default ``models/person.yaml``); errors name file and line."""
-    return load_dataclass(PersonScript, person_file(path) if path is not None else PERSON_FILE,
-                          ("person",))
+    from petri.yamlio import load_yaml
+
+    from .errors import DataFileError
+
+    p = person_file(path) if path is not None else PERSON_FILE
+    try:
+        doc = load_yaml(p)
+    except DataFileError:
+        raise
+    except Exception as exc:  # NetFileError from the YAML layer
+        raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+    try:
+        return load_dataclass(PersonScript, doc, ("person",))
+    except DataFileError as exc:
+        # a range check of the whole script names its field first: point at that key's line
+        key = str(exc.found).split(" ", 1)[0]
+        body = doc.data.get("person") if isinstance(doc.data, dict) else None
+        if isinstance(body, dict) and key in body:
+            raise DataFileError(exc.file, f"{doc.where(('person', key))} (person.{key})",
+                                exc.expected, exc.found) from None
+        raise
 
 
 class PersonState:

@@ -1,0 +1,91 @@
+"""The simulated person: scripts load with validation, bites and behaviours follow the script."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robobk.errors import DataFileError
+from robobk.person import Behaviour, PersonScript, PersonState, Trigger, load_person
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+HEAD = np.array([0.33, 0.0, 0.32])
+MOUTH_OFF = np.array([-0.0826, 0.0, -0.02])
+
+
+def person(*behaviours, **kw):
+    script = PersonScript(behaviours=list(behaviours), **kw)
+    return PersonState(script, HEAD, MOUTH_OFF, rng=0)
+
+
+def test_the_default_and_every_shipped_script_load():
+    assert load_person() == load_person(MODELS / "person.yaml")
+    files = sorted(MODELS.glob("person_*.yaml"))
+    assert len(files) >= 5
+    for f in files:
+        s = load_person(f)
+        assert s.behaviours, f
+    assert load_person("estop").behaviours[0].do == "press_estop"
+
+
+@pytest.mark.parametrize("body, line, what", [
+    ("person:\n  behaviours:\n    - do: press_estop\n      when: {after_s: 1.0}\n", "line 4", "trigger needs"),
+    ("person:\n  bite_delay_s: -1\n", "line 2", "bite_delay_s"),
+    ("person:\n  head_motion: {amplitude_m: [0.1, 0.1]}\n", "line 2", "a list of 3 values"),
+    ("person:\n  mood: grumpy\n", "line 2", "unknown key 'mood'"),
+])
+def test_a_bad_script_names_file_and_line(tmp_path, body, line, what):
+    p = tmp_path / "p.yaml"
+    p.write_text(body)
+    with pytest.raises(DataFileError) as err:
+        load_person(p)
+    msg = str(err.value)
+    assert str(p) in msg and line in msg and what in msg
+
+
+def test_the_bite_needs_a_loaded_still_spoon_within_reach_for_the_delay():
+    p = PersonState(PersonScript(bite_delay_s=1.0), HEAD, MOUTH_OFF, rng=0)
+    near = p.mouth(0.0) + np.array([-0.03, 0, 0])
+    events = []
+    for k in range(150):
+        t = k * 0.01
+        events += [(t, e) for e in p.step(t, near, 0.0, spoon_loaded=True)]
+    assert [e for _, e in events] == ["bite_taken"]
+    assert events[0][0] == pytest.approx(1.0, abs=0.011)
+    q = PersonState(PersonScript(bite_delay_s=1.0), HEAD, MOUTH_OFF, rng=0)
+    far = q.mouth(0.0) + np.array([-0.10, 0, 0])
+    assert not any(q.step(k * 0.01, far, 0.0, True) for k in range(300))          # out of reach
+    assert not any(q.step(k * 0.01, near, 0.02, True) for k in range(300))        # moving
+    assert not any(q.step(k * 0.01, near, 0.0, False) for k in range(300))        # empty spoon
+
+
+def test_turning_away_hides_the_face_for_its_duration():
+    p = person(Behaviour("turn_away", Trigger(at_s=1.0, after_s=0.5), duration_s=2.0))
+    seen = {}
+    for k in range(500):
+        t = k * 0.01
+        p.step(t, np.zeros(3), 0.0, False)
+        seen[round(t, 2)] = p.face_visible
+    assert seen[1.49] and not seen[1.5] and not seen[3.49] and seen[3.5]
+
+
+def test_place_triggers_count_visits_and_buttons_become_events():
+    p = person(Behaviour("press_estop", Trigger(place="X5", visit=2)))
+    out = []
+    for k, place in enumerate(["X4", "X5", "X6", "X5"]):
+        p.observe_place(place)
+        out += p.step(float(k), np.zeros(3), 0.0, False)
+    assert out == ["estop_pressed"]
+
+
+def test_leaving_moves_the_head_away_and_an_overload_pushes_a_joint():
+    p = person(Behaviour("leave_view", Trigger(at_s=0.0), away_m=0.8),
+               Behaviour("overload", Trigger(at_s=0.0), joint="J3", torque_Nm=1.5, duration_s=1.0))
+    before = p.head_position(0.0)
+    p.step(0.0, np.zeros(3), 0.0, False)
+    assert not p.face_visible and p.head_position(0.0)[0] - before[0] == pytest.approx(0.8)
+    assert p.overload[:2] == (2, 1.5)
+    p.step(1.0, np.zeros(3), 0.0, False)
+    assert p.overload is None
