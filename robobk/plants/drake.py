@@ -443,10 +443,8 @@ class DrakePlant:
         if self.spoon_loaded:
             from pydrake.multibody.math import SpatialForce
             g = np.array([0.0, 0.0, -self.arm.gravity * self.options.food_mass_kg])
-            X = p.EvalBodyPoseInWorld(ctx, self.tool_body)
             self.tool_body.AddInForce(ctx, np.zeros(3), SpatialForce(np.zeros(3), g),
                                       p.world_frame(), f)
-            del X
         tau = p.CalcInverseDynamics(ctx, vdot, f)
         return sign * tau[self._v_idx]
 

@@ -164,3 +164,16 @@ def test_the_face_is_not_visible_from_the_bowl_or_when_turned_away(fresh, poses)
     fresh.reset(poses["detect"], PersonScript(behaviours=[away]))
     fresh.advance(0.3)
     assert not fresh.camera_frame().truth["mouth_visible"]
+
+
+def test_the_food_on_the_spoon_adds_its_weight_to_the_shoulder_torque(fresh, poses):
+    fresh.reset(poses["ready_to_pick"])
+    fresh.advance(0.04)
+    empty = fresh.torque.copy()
+    fresh.spoon_loaded = True
+    fresh.advance(0.04)
+    loaded = fresh.torque.copy()
+    r = float(np.hypot(*fresh.spoon_W[:2]))          # lever of the food about the shoulder axis
+    expected = fresh.options.food_mass_kg * fresh.arm.gravity * r
+    assert abs(loaded[1] - empty[1]) == pytest.approx(expected, rel=0.05)
+    assert abs(loaded[0] - empty[0]) < 1e-9            # a vertical load does not turn the column
