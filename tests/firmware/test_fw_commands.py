@@ -108,7 +108,6 @@ def test_unknown_command_and_wrong_length(link):
 
 def test_nak_codes_for_bad_frames_via_raw(sim):
     """Read the raw reply bytes: unknown command -> NAK UNKNOWN, bad length -> NAK ARGS."""
-    import os
     import time
 
     from robobk.hardware.frames import FrameDecoder, decode_message
