@@ -157,3 +157,9 @@ def test_every_command_is_exercised():
     assert missing == []
     assert set(ARGS_FORMAT) == set(Command)
     assert struct.calcsize(ARGS_FORMAT[Command.MOVE]) == 18
+
+
+def test_reset_alarm_without_an_alarm_keeps_the_homing(ready):
+    link = ready
+    link.command(Command.RESET_ALARM)
+    assert link.command(Command.STATUS)["homed"] == 0x0F

@@ -71,6 +71,7 @@ void safety_poll(void) {
 
 uint8_t safety_reset(void) {
     if (stepper_abort_pin()) return RBK_ERR_ALARM;
+    if (!alarm && !stepper_halt) return 0;   /* nothing latched: keep the homing */
     alarm = 0;
     homed_mask = 0;
     stepper_clear_halt();
