@@ -25,7 +25,9 @@ Digital twin
     With ``twin`` (a :class:`~robobk.plants.drake.DrakePlant`), the Drake scene follows
     the firmware's reported joint positions: the twin's camera frame is this plant's
     camera frame, its collision and safety checks and its scripted person keep working,
-    and their events are forwarded.  Attributes the protocol does not define
+    and their events are forwarded.  With the simulated firmware the twin person's
+    e-stop button drives the firmware's abort pin (A0), so the firmware halts itself and
+    its ESTOP event is what the supervisor sees.  Attributes the protocol does not define
     (``person``, ``monitor``, ``observe_place``...) are the twin's.
 Recovery
     After an alarm the firmware refuses to move until RESET_ALARM and HOME:
@@ -324,8 +326,15 @@ class SerialPlant:
             self._twin_t = self.now()
         self._twin_q = q_new
         for ev in twin.events():
-            if not ev.name.startswith("move_"):
-                self._emit(ev.name, **dict(ev.data))
+            if ev.name.startswith("move_"):
+                continue
+            if self.sim is not None and ev.name in ("estop_pressed", "estop_released"):
+                # the twin's person presses the real button: the firmware's A0 abort pin
+                # (its ESTOP event then reports the press, as on the real arm)
+                self.sim.press_abort(ev.name == "estop_pressed")
+                if ev.name == "estop_pressed":
+                    continue
+            self._emit(ev.name, **dict(ev.data))
 
     def _plain_trapezoid(self, q, t) -> bool:
         """Is this trajectory a synchronised trapezoid (at any speed scale)?  Then one MOVE.

@@ -28,3 +28,17 @@ def test_feeding_cycle_on_the_simulated_firmware(capsys, tmp_path):
     assert records[0]["kind"] == "start" and records[-1]["kind"] == "end"
     # the plant that ran was the firmware: its snapshot carries motor steps and homing
     assert records[-1]["plant"]["homed"] == 0x0F
+
+
+def test_the_twin_person_presses_the_firmware_abort_pin(capsys, tmp_path):
+    """The scripted person's e-stop drives A0: the firmware halts itself, the net goes to X8."""
+    log = tmp_path / "run.jsonl"
+    rc = main(["run", "--port", "sim", "--bites", "1", "--person", "estop", "--json",
+               "--log", str(log), "--timeout-scale", "3"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 1                                   # the meal did not end in X0
+    assert out["trail"][-2:] == ["X5", "X8"], out
+    assert out["plant"]["alarm"] == "ESTOP_PIN" and out["plant"]["drives"] is False
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    presses = [r for r in records if r["kind"] == "plant" and r["name"] == "estop_pressed"]
+    assert [p["data"] for p in presses] == [{"source": "pin"}]
