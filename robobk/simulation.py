@@ -23,7 +23,7 @@ from pathlib import Path
 
 from petri.io import load_net
 
-from .person import load_person
+from .person import PersonScript, load_person
 from .supervisor import JsonlLog, MemoryLog, Supervisor, load_config
 from .supervisor.actions import Meal, feeding_actions, load_feeding_params
 
@@ -45,7 +45,7 @@ class MealResult:
 def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: bool = True,
              meshcat=None, log_path=None, net_path=None, supervisor_path=None,
              max_sim_s: float | None = None, rest_s: float = 2.0, progress=None,
-             step_s: float | None = None) -> MealResult:
+             step_s: float | None = None, plant=None) -> MealResult:
     """Run a simulated meal; see the module notes.
 
     Parameters
@@ -68,6 +68,9 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
         Stop after this long in X8/X9/X10 with nothing left for the person to do.
     progress : callable or None
         ``progress(supervisor, meal)`` after every supervisor step.
+    plant : DrakePlant or None
+        Reuse this plant (it is reset to the home pose with the person script;
+        building Drake's diagram is the slow part of a short run).
     """
     from .plants.drake import DrakePlant, DrakePlantOptions
     from .poses import load_poses
@@ -75,17 +78,21 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
 
     net = load_net(net_path or NET_FILE)
     sc = load_scenario(scenario) if scenario is not None else default_scenario()
-    script = load_person(person)
+    script = person if isinstance(person, PersonScript) else load_person(person)
     config = load_config(supervisor_path)
     params = load_feeding_params(supervisor_path)
     poses = load_poses(scenario=sc)
     opts = DrakePlantOptions(camera=camera, seed=seed, **({"step_s": step_s} if step_s else {}))
-    plant = DrakePlant(sc, script, opts, meshcat=meshcat, q0=poses["home"])
+    if plant is None:
+        plant = DrakePlant(sc, script, opts, meshcat=meshcat, q0=poses["home"])
+    else:
+        plant.reset(poses["home"], script, camera=camera)
     meal = Meal(bites=bites, poses=poses, scenario=sc, params=params, arm=plant.arm)
     log = JsonlLog(log_path) if log_path is not None else MemoryLog()
     meta = {"bites": bites, "scenario": str(sc.path("scene").parent / "scenario.yaml")
             if scenario is None else str(scenario),
-            "person": script.name, "person_file": None if person is None else str(person),
+            "person": script.name,
+            "person_file": None if person is None or isinstance(person, PersonScript) else str(person),
             "seed": seed, "camera": camera, "net_file": str(net_path or NET_FILE),
             "supervisor_file": None if supervisor_path is None else str(supervisor_path)}
     sup = Supervisor(net, plant, feeding_actions(meal), config, log, meta)

@@ -10,11 +10,12 @@ from ``models/scenario.yaml`` and ``models/poses.yaml``).
 action                       place   what it does, and the signal it offers
 ===========================  ======  ===================================================
 ``park``                     X0      enable the drives, move home
-``search_food``              X1      look at the bowl (``ready_to_pick``, via ``via_deg`` from near
-                                     the face); food seen → ``food_located``
+``search_food``              X1      look at the bowl (``ready_to_pick``, through ``via_deg`` when
+                                     quicker); food seen → ``food_located``
 ``move_to_bowl``             X2      dip into the food at this bite's pick pose → ``u2``
 ``scoop``                    X3      drag and lift level to ``ready_to_pick``; loaded → ``u3``
-``search_face``              X4      via ``via_deg`` to ``detect``, sweep J1 ±5°, ±15°…; IBVS on J1/J2
+``search_face``              X4      to ``detect`` (through ``via_deg`` when quicker), sweep J1 ±5°,
+                                     ±15°…; IBVS on J1/J2
                                      (J4 keeps the spoon level); centred ≤ 20 px for 3 s → ``u4``
 ``approach_mouth``           X5      to the approach start, then a straight line at reduced speed
                                      to the stand-off → ``u5``
@@ -195,9 +196,23 @@ class _Moves(Action):
         meal = self.meal
         return lambda q: meal.govern(trapezoid(q, target, meal.arm, meal.scale))
 
-    def to_via(self):
-        """To the waypoint between the bowl and the face (spoon level, clear of the face)."""
-        return self.to_joints(np.radians(self.meal.params.via_deg))
+    def route(self, name):
+        """To pose ``name`` directly or through the waypoint ``via_deg``, whichever is quicker.
+
+        Both routes are governed near the face; the direct joint path from the bowl to
+        the face passes close to the mouth and would be slowed most of its way.
+        """
+        meal = self.meal
+        target = meal.poses[name]
+        via = np.radians(meal.params.via_deg)
+
+        def build(q):
+            direct = meal.govern(trapezoid(q, target, meal.arm, meal.scale))
+            a = meal.govern(trapezoid(q, via, meal.arm, meal.scale))
+            b = meal.govern(trapezoid(via, target, meal.arm, meal.scale))
+            return direct if direct.duration <= a.duration + b.duration else a.then(b)
+
+        return build
 
 
 class Park(_Moves):
@@ -212,8 +227,7 @@ class Park(_Moves):
 class SearchFood(_Moves):
     def plan(self, ctx):
         self._looking = False
-        via = [self.to_via()] if self.meal.near_face(_q(ctx)) else []
-        return via + [self.to_pose("ready_to_pick")]
+        return [self.route("ready_to_pick")]
 
     def done(self, ctx):
         self._looking = True
@@ -280,7 +294,7 @@ class SearchFace(_Moves):
         self._next_t = 0.0
         self._sweep = 0
         self._lost_since = None
-        return [self.to_via(), self.to_pose("detect")]
+        return [self.route("detect")]
 
     def done(self, ctx):
         if not self._ibvs:
@@ -400,7 +414,7 @@ class WaitForPerson(_Moves):
     def plan(self, ctx):
         self._since = None
         self._looking = False
-        return [self.to_pose("detect")]
+        return [self.route("detect")]
 
     def done(self, ctx):
         self._looking = True
