@@ -89,6 +89,29 @@ def rehash(states, n, table):
         table[slot] = i
 
 
+@njit(cache=True, inline="always")
+def _candidates(states, s, fw, fs, fm, trig_off, trig_t, free_t, cand):
+    """Transitions worth testing in state ``s``, in index order: those whose
+    trigger place (an input place) is marked, and those without inputs."""
+    nc = 0
+    for p in range(fw.shape[0]):
+        if ((states[s, fw[p]] >> fs[p]) & fm[p]) != 0:
+            for k in range(trig_off[p], trig_off[p + 1]):
+                cand[nc] = trig_t[k]
+                nc += 1
+    for k in range(free_t.shape[0]):
+        cand[nc] = free_t[k]
+        nc += 1
+    for i in range(1, nc):  # insertion sort: a handful of entries
+        x = cand[i]
+        j = i - 1
+        while j >= 0 and cand[j] > x:
+            cand[j + 1] = cand[j]
+            j -= 1
+        cand[j + 1] = x
+    return nc
+
+
 @njit(cache=True)
 def _covers_ancestor(states, pred, d, fw, fs, fm):
     """Whether state ``d`` strictly covers a state on its BFS parent chain."""
@@ -120,13 +143,14 @@ def _popcount(states, i, fw, fs, fm):
 
 
 @njit(cache=True)
-def bfs_safe(states, pred, pred_t, table, pre, post, inh, cap1, inc_t,
+def bfs_safe(states, pred, pred_t, table, pre, post, inh, cap1, trig_off, trig_t, free_t,
              offsets, edst, etr, minsum, fw, fs, fm, io, store_edges, check_pump, budget,
              max_states):
     """Breadth-first expansion for nets whose places are all 1-bit fields.
 
     ``pre/post/inh/cap1`` are ``T × W`` bit masks; ``inc_t`` lists the
-    transitions to try.  ``io`` = ``[status, n_states, head, n_edges, aux]``.
+    ``trig_off/trig_t/free_t`` group the transitions by trigger place (see
+    :func:`_candidates`).  ``io`` = ``[status, n_states, head, n_edges, aux, deadlocks]``.
     """
     n = io[1]
     head = io[2]
@@ -137,6 +161,7 @@ def bfs_safe(states, pred, pred_t, table, pre, post, inh, cap1, inc_t,
     tsize = table.shape[0]
     cap_edges = edst.shape[0]
     key = np.zeros(W, dtype=np.uint64)
+    cand = np.zeros(T, dtype=np.int64)
     done = 0
     while head < n:
         if n + T > cap_states:
@@ -153,7 +178,10 @@ def bfs_safe(states, pred, pred_t, table, pre, post, inh, cap1, inc_t,
             break
         s = head
         status = 0
-        for t in inc_t:
+        nc = _candidates(states, s, fw, fs, fm, trig_off, trig_t, free_t, cand)
+        fired = 0
+        for ci in range(nc):
+            t = cand[ci]
             ok = True
             ovf = False
             for w in range(W):
@@ -189,6 +217,7 @@ def bfs_safe(states, pred, pred_t, table, pre, post, inh, cap1, inc_t,
                 break
             for w in range(W):
                 key[w] = (states[s, w] & ~pre[t, w]) | post[t, w]
+            fired += 1
             r = _lookup_insert(states, n, table, key, W)
             if r < 0:
                 d = n
@@ -219,6 +248,8 @@ def bfs_safe(states, pred, pred_t, table, pre, post, inh, cap1, inc_t,
             io[3] = ne
             io[2] = head
             return
+        if fired == 0:
+            io[5] += 1
         head += 1
         if store_edges:
             offsets[head] = ne
@@ -254,6 +285,7 @@ def table_remove_last(states, table, d):
 @njit(cache=True)
 def bfs_general(states, pred, pred_t, table, sub, add, in_off, in_w, in_s, in_m, in_k,
                 inh_off, inh_w, inh_s, inh_m, inh_k, ch_off, ch_w, ch_s, ch_m, ch_inc, ch_cap, ch_p,
+                trig_off, trig_t, free_t,
                 offsets, edst, etr, minsum, fw, fs, fm, io, store_edges, check_pump, budget,
                 max_states):
     """Breadth-first expansion for any layout of bit fields (weights, counters).
@@ -274,6 +306,7 @@ def bfs_general(states, pred, pred_t, table, sub, add, in_off, in_w, in_s, in_m,
     tsize = table.shape[0]
     cap_edges = edst.shape[0]
     key = np.zeros(W, dtype=np.uint64)
+    cand = np.zeros(T, dtype=np.int64)
     done = 0
     while head < n:
         if n + T > cap_states:
@@ -290,7 +323,10 @@ def bfs_general(states, pred, pred_t, table, sub, add, in_off, in_w, in_s, in_m,
             break
         s = head
         status = 0
-        for t in range(T):
+        nc = _candidates(states, s, fw, fs, fm, trig_off, trig_t, free_t, cand)
+        fired = 0
+        for ci in range(nc):
+            t = cand[ci]
             ok = True
             for a in range(in_off[t], in_off[t + 1]):
                 if ((states[s, in_w[a]] >> in_s[a]) & in_m[a]) < in_k[a]:
@@ -320,6 +356,7 @@ def bfs_general(states, pred, pred_t, table, sub, add, in_off, in_w, in_s, in_m,
                 break
             for w in range(W):
                 key[w] = states[s, w] - sub[t, w] + add[t, w]
+            fired += 1
             r = _lookup_insert(states, n, table, key, W)
             if r < 0:
                 d = n
@@ -350,6 +387,8 @@ def bfs_general(states, pred, pred_t, table, sub, add, in_off, in_w, in_s, in_m,
             io[3] = ne
             io[2] = head
             return
+        if fired == 0:
+            io[5] += 1
         head += 1
         if store_edges:
             offsets[head] = ne
@@ -412,7 +451,7 @@ def count_level_safe(cur, ncur, nxt, table, pre, post, inh, cap1, io, budget, KW
     """
     T = pre.shape[0]
     W = pre.shape[1]
-    B = 64
+    B = 256
     pos = io[1]
     nn = io[2]
     nt = io[3]

@@ -387,9 +387,11 @@ def reachability_graph(net: Net, max_states: int | None = None, *, store_edges: 
             break
     finally:
         prog.close()
-    _, layout, states, pred, pred_t, offsets, dst, trans, ne = res
-    return ReachabilityGraph(net, layout, states, pred, pred_t, offsets, dst, trans, ne,
-                             time.perf_counter() - t0)
+    _, layout, states, pred, pred_t, offsets, dst, trans, ne, ndead = res
+    g = ReachabilityGraph(net, layout, states, pred, pred_t, offsets, dst, trans, ne,
+                          time.perf_counter() - t0)
+    g.num_deadlocks = ndead
+    return g
 
 
 def _net_arrays(net: Net, lay: Layout):
@@ -416,7 +418,7 @@ def _net_arrays(net: Net, lay: Layout):
                         mc[t, w] |= bit
                 if inh[p, t]:
                     mi[t, w] |= bit
-        return "safe", (mp, mq, mi, mc, np.arange(T, dtype=np.int64))
+        return "safe", (mp, mq, mi, mc, *_triggers(net))
     sub = np.zeros((T, W), np.uint64)
     add = np.zeros((T, W), np.uint64)
     ia = [[], [], [], []]
@@ -453,7 +455,32 @@ def _net_arrays(net: Net, lay: Layout):
         arr(hoff, np.int64), *[arr(x, k) for x, k in zip(ha, kinds)],
         arr(coff, np.int64), *[arr(x, k) for x, k in
                                zip(ca, (np.int64, np.uint64, np.uint64, np.uint64, np.uint64, np.int64))],
+        *_triggers(net),
     )
+
+
+def _triggers(net: Net):
+    """Group transitions by a trigger place: the input place the fewest
+    transitions consume (a transition can only fire when it is marked).
+
+    Returns ``(trig_off, trig_t, free_t)``: the transitions of place ``p`` are
+    ``trig_t[trig_off[p]:trig_off[p+1]]``; ``free_t`` have no input place.
+    """
+    pre = net.pre > 0
+    users = pre.sum(axis=1)
+    groups = [[] for _ in range(len(net.places))]
+    free = []
+    for t in range(len(net.transitions)):
+        ins = np.flatnonzero(pre[:, t])
+        if ins.size == 0:
+            free.append(t)
+            continue
+        p = int(ins[np.argmin(users[ins])])
+        groups[p].append(t)
+    off = np.zeros(len(groups) + 1, dtype=np.int64)
+    off[1:] = np.cumsum([len(g) for g in groups])
+    flat = np.array([t for g in groups for t in g], dtype=np.int64)
+    return off, flat, np.array(free, dtype=np.int64)
 
 
 def _grow(a, n):
@@ -485,7 +512,7 @@ def _run(net, lay, K, max_states, store_edges, check_pump, prog):
     K._lookup_insert(states, 0, table, m0, W)
     if check_pump:
         minsum[0] = sum(net.initial_marking)
-    io = np.array([0, 1, 0, 0, 0], np.int64)
+    io = np.array([0, 1, 0, 0, 0, 0], np.int64)
     limit = 0 if max_states is None else int(max_states)
     budget = 1 << 18
     while True:
@@ -543,7 +570,7 @@ def _run(net, lay, K, max_states, store_edges, check_pump, prog):
         etr = etr[:ne].copy()
     else:
         offsets = edst = etr = None
-    return ("ok", lay, states, pred, pred_t, offsets, edst, etr, ne)
+    return ("ok", lay, states, pred, pred_t, offsets, edst, etr, ne, int(io[5]))
 
 
 @dataclass
@@ -587,7 +614,7 @@ def count_states(net: Net, max_states: int | None = None, progress: bool | None 
         nbytes = g.states.nbytes + g.pred.nbytes + g.pred_t.nbytes
         dl = _count_deadlocks(net, g)
         return Count(g.num_states, g.num_edges, dl, -1, time.perf_counter() - t0, nbytes, "graph")
-    pre, post, inh, cap1, _ = arrays
+    pre, post, inh, cap1 = arrays[:4]
     T, W, KW = len(net.transitions), lay.nwords, lay.key_words
     prog = _Progress(_progress_wanted(progress))
     tsize = 1 << 12
@@ -667,15 +694,4 @@ def implied_places(net: Net, limit: int = 300) -> list[int]:
 
 
 def _count_deadlocks(net: Net, g: ReachabilityGraph) -> int:
-    from .statespace import enabled_mask
-
-    if g.offsets is not None:
-        return len(g.deadlocks())
-    ma = g.marking_array()
-    pre = net.pre.T
-    ok = (ma[:, None, :] >= pre[None, :, :]).all(axis=2) if ma.shape[0] < 200_000 else None
-    if ok is None:
-        return sum(1 for i in range(g.num_states) if not enabled_mask(net, ma[i]).any())
-    if net.has_inhibitors or net.has_capacities:
-        return sum(1 for i in range(g.num_states) if not enabled_mask(net, ma[i]).any())
-    return int((~ok.any(axis=1)).sum())
+    return int(g.num_deadlocks)

@@ -145,10 +145,15 @@ def t_invariants(net: Net, limit: int = 20000) -> list[dict[str, int]]:
 def structural_bounds(net: Net, limit: int = 300) -> list[int | None]:
     """An upper bound per place from capacities and P-invariants (``None``: unknown).
 
-    A P-invariant ``y`` gives ``m(p) ≤ y·m0 / y(p)`` for every reachable ``m``.
+    A P-invariant ``y`` gives ``m(p) ≤ y·m0 / y(p)`` for every reachable ``m``;
+    a place whose every incidence is ``≤ 0`` stays at or below ``m0(p)``.
     """
     m0 = np.array(net.initial_marking, dtype=np.int64)
     bounds: list[int | None] = [p.capacity for p in net.places]
+    # a place no transition adds to never exceeds its initial tokens
+    for p in np.flatnonzero((net.incidence <= 0).all(axis=1)):
+        if bounds[p] is None or m0[p] < bounds[p]:
+            bounds[p] = int(m0[p])
     for y in net_semiflows(net, limit):
         tot = int(y @ m0)
         for p in np.flatnonzero(y):

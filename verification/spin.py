@@ -58,7 +58,7 @@ def run_spin(net, *, bfs: bool = True, workdir=None, memory_mb: int = 8192,
             raise SpinError(f"compiling pan failed: {r.stderr.strip()[:400]}")
         args = ["./pan", "-c0", f"-w{hash_bits}"]
         if not bfs:
-            args.append("-m100000000")
+            args.append("-m10000000")
         t0 = time.perf_counter()
         r = subprocess.run(args, cwd=d, capture_output=True, text=True, timeout=timeout)
         wall = time.perf_counter() - t0
