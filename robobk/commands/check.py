@@ -11,7 +11,7 @@ import sys
 
 from petri.errors import StateSpaceLimit, Unbounded
 from petri.io import load_net
-from petri.statespace import explore
+from petri.fast import reachability_graph
 
 EXIT_LIMIT = 3
 
@@ -34,7 +34,7 @@ def summarise(net, max_states):
         "transitions": len(net.transitions),
     }
     try:
-        ss = explore(net, max_states=max_states)
+        ss = reachability_graph(net, max_states=max_states)
     except Unbounded as exc:
         out.update(states=None, edges=None, deadlocks=None, bounded=False, safe=False,
                    dead_transitions=None, unbounded_places=exc.places, unbounded_trace=exc.trace)
@@ -43,7 +43,7 @@ def summarise(net, max_states):
     out.update(
         states=ss.num_states,
         edges=ss.num_edges,
-        deadlocks=[{"marking": net.marking_dict(ss.markings[d]), "trace": ss.trace_to(d)}
+        deadlocks=[{"marking": net.marking_dict(ss.marking(d)), "trace": ss.trace_to(d)}
                    for d in ss.deadlocks()],
         bounded=True,
         safe=all(k <= 1 for k in bounds.values()),
