@@ -18,7 +18,8 @@ Moves
     the trajectory asked, never sooner).
 Events
     Firmware events become plant events: MOVE_DONE of the last MOVE → ``move_done``;
-    ESTOP from the pin → ``estop_pressed``; WATCHDOG → ``link_lost``; LIMIT_HIT →
+    ESTOP from the pin → ``estop_pressed`` (and the pin's release, seen in STATUS, →
+    ``estop_released``); WATCHDOG → ``link_lost``; LIMIT_HIT →
     ``limit``; FAULT → ``fault``; an unexpected BOOT → ``controller_reset``.  A failing
     link → ``link_lost``.  Each ends a move in progress with ``move_stopped``.
 Digital twin
@@ -43,7 +44,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import PlantFault
-from ..hardware import Alarm, Command, CommandRejected, Config, Event, Link, LinkError, State
+from ..hardware import (Alarm, Command, CommandRejected, Config, Event, Flag, Link, LinkError,
+                        State)
 from ..hardware.protocol_gen import MOVE_QUEUE
 from ..kinematics import default_arm
 from ..motion import angles_to_steps, steps_to_angles
@@ -329,11 +331,10 @@ class SerialPlant:
             if ev.name.startswith("move_"):
                 continue
             if self.sim is not None and ev.name in ("estop_pressed", "estop_released"):
-                # the twin's person presses the real button: the firmware's A0 abort pin
-                # (its ESTOP event then reports the press, as on the real arm)
+                # the twin's person presses the real button: the firmware's A0 abort pin;
+                # the firmware's ESTOP event and STATUS flag then report it, as on the arm
                 self.sim.press_abort(ev.name == "estop_pressed")
-                if ev.name == "estop_pressed":
-                    continue
+                continue
             self._emit(ev.name, **dict(ev.data))
 
     def _plain_trapezoid(self, q, t) -> bool:
@@ -375,6 +376,10 @@ class SerialPlant:
                 raise
             return self._status
         t = time.monotonic()
+        if self._status is not None:
+            was = self._status["flags"] & Flag.ESTOP_PIN
+            if was and not st["flags"] & Flag.ESTOP_PIN:
+                self._emit("estop_released", source="pin")
         self._status = st
         q = self._q()
         if self._q_prev is not None and t > self._q_prev[0]:

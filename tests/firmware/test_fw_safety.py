@@ -106,3 +106,13 @@ def test_reset_leaves_position_unknown_until_homed(sim, ready):
     configure_fast(link)
     home_all(link)
     assert link.command(Command.STATUS)["homed"] == 0x0F
+
+
+def test_abort_press_is_reported_even_during_another_alarm(sim, ready):
+    link = ready
+    link.command(Command.ESTOP)
+    assert link.wait_event(Event.ESTOP, timeout=1).fields["source"] == Alarm.ESTOP_CMD
+    sim.press_abort(True)
+    assert link.wait_event(Event.ESTOP, timeout=1).fields["source"] == Alarm.ESTOP_PIN
+    assert link.command(Command.STATUS)["alarm"] == Alarm.ESTOP_CMD   # the first cause stays
+    sim.press_abort(False)

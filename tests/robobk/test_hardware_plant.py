@@ -82,6 +82,8 @@ def test_abort_pin_is_estop_pressed(plant):
         assert not plant.drives_enabled
     finally:
         plant.sim.press_abort(False)
+    ev = _until(plant, {"estop_released"}, timeout=2)     # seen in STATUS: the net's u9
+    assert [e.data for e in ev if e.name == "estop_released"] == [{"source": "pin"}]
     plant.enable_drives()
     assert plant.drives_enabled
 

@@ -39,6 +39,15 @@ void safety_poll(void) {
     uint32_t now = ms_now();
     if (stepper_enabled() && !stepper_halt && now - last_frame_ms > RBK_WATCHDOG_MS)
         stepper_halt_now(RBK_ALARM_WATCHDOG, 1);
+    /* a press of the abort button while another alarm is latched is still reported */
+    static uint8_t pin_prev;
+    uint8_t pin = stepper_abort_pin();
+    uint8_t pressed = pin && !pin_prev;
+    pin_prev = pin;
+    if (pressed && alarm && alarm != RBK_ALARM_ESTOP_PIN) {
+        uint8_t src = RBK_ALARM_ESTOP_PIN;
+        protocol_event(RBK_EVT_ESTOP, &src, 1);
+    }
     uint8_t h = stepper_halt;
     if (!h || alarm) return;
     alarm = h;
