@@ -298,11 +298,12 @@ class _Progress:
         self.last = self.t0
         self.shown = False
 
-    def update(self, n, head, ne):
+    def update(self, n, head, ne, final=False):
         if not self.enabled:
             return
         now = time.perf_counter()
-        if now - self.last < 0.5:
+        self.final = (n, head, ne)
+        if now - self.last < 0.5 and not final:
             return
         self.last = now
         rate = n / max(now - self.t0, 1e-9)
@@ -312,6 +313,8 @@ class _Progress:
         self.shown = True
 
     def close(self):
+        if self.enabled and getattr(self, "final", None):
+            self.update(*self.final, final=True)
         if self.shown:
             sys.stderr.write("\n")
             sys.stderr.flush()

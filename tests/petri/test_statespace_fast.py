@@ -144,3 +144,11 @@ def test_fast_engine_agrees_with_plain_search(net):
         assert g.place_bounds() == ss.place_bounds()
         c = count_states(net, max_states=300)
         assert (c.states, c.edges, c.deadlocks) == (ss.num_states, ss.num_edges, len(ss.deadlocks()))
+
+
+def test_progress_line_on_request(capsys):
+    reachability_graph(philosophers(4), progress=True)
+    err = capsys.readouterr().err
+    assert "states" in err and "states/s" in err
+    reachability_graph(philosophers(4), progress=False)
+    assert capsys.readouterr().err == ""
