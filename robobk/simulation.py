@@ -89,7 +89,7 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
         plant.reset(poses["home"], script, camera=camera)
     meal = Meal(bites=bites, poses=poses, scenario=sc, params=params, arm=plant.arm)
     log = JsonlLog(log_path) if log_path is not None else MemoryLog()
-    meta = {"bites": bites, "scenario": str(sc.path("scene").parent / "scenario.yaml")
+    meta = {"runner": "robobk simulate", "bites": bites, "scenario": str(sc.path("scene").parent / "scenario.yaml")
             if scenario is None else str(scenario),
             "person": script.name,
             "person_file": None if person is None or isinstance(person, PersonScript) else str(person),

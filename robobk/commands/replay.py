@@ -41,9 +41,10 @@ def rerun_meal(records):
     from ..simulation import run_meal
 
     meta = records[0].get("meta") or {}
-    if "bites" not in meta:
-        raise DataFileError(None, "line 1", "a start record from robobk simulate (meta.bites)",
-                            "no simulation metadata")
+    if meta.get("runner") != "robobk simulate":
+        raise DataFileError(None, "line 1", "a start record written by robobk simulate "
+                            "(only a simulated meal can be re-run)",
+                            f"runner {meta.get('runner')!r}")
     scenario = meta.get("scenario")
     result = run_meal(bites=meta["bites"], scenario=scenario, person=meta.get("person_file"),
                       seed=meta.get("seed", 0), camera=False, net_path=meta.get("net_file"),

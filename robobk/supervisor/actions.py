@@ -132,13 +132,6 @@ class Meal:
         t_new = t[0] + np.concatenate([[0.0], np.cumsum(dt)])
         return JointTrajectory(t_new, q, qd / f[:, None])
 
-    def near_face(self, q, radius: float = 0.2) -> bool:
-        """Whether the spoon is within ``radius`` of the (nominal) mouth."""
-        if self.mouth is None:
-            from ..scenario import mouth_position
-            self.mouth = mouth_position(self.scenario)
-        return float(np.linalg.norm(spoon_position(q, self.arm) - self.mouth)) < radius
-
 
 def _q(ctx):
     return np.array(ctx.plant.joint_state().q, dtype=float)

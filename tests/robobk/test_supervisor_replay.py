@@ -75,3 +75,9 @@ def test_replay_of_a_missing_or_broken_log_is_bad_input(tmp_path, capsys):
     assert main(["replay", str(tmp_path / "x.jsonl")]) == 2
     err = capsys.readouterr().err
     assert "no such file" in err and "x.jsonl, line 1" in err
+
+
+def test_only_a_simulated_meal_can_be_rerun(tmp_path, capsys):
+    random_run(tmp_path / "log.jsonl")
+    assert main(["replay", str(tmp_path / "log.jsonl"), "--rerun"]) == 2
+    assert "only a simulated meal can be re-run" in capsys.readouterr().err

@@ -1,0 +1,54 @@
+"""The feeding actions' planning: the near-face speed governor and the parameters file."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robobk.errors import DataFileError
+from robobk.kinematics import spoon_position
+from robobk.motion import trapezoid
+from robobk.poses import load_poses
+from robobk.scenario import default_scenario, mouth_position
+from robobk.supervisor.actions import FeedingParams, Meal, load_feeding_params
+
+
+@pytest.fixture(scope="module")
+def meal():
+    return Meal(bites=1, poses=load_poses(), scenario=default_scenario(), params=load_feeding_params())
+
+
+def spoon_speeds(traj, n=2000):
+    t = np.linspace(traj.times[0], traj.times[-1], n)
+    q, _ = traj.sample(t)
+    p = spoon_position(q)
+    v = np.linalg.norm(np.gradient(p, t, axis=0), axis=1)
+    d = np.linalg.norm(p - mouth_position(), axis=1)
+    return v, d
+
+
+def test_the_governor_slows_the_spoon_only_near_the_face(meal):
+    raw = trapezoid(meal.poses["ready_to_pick"], meal.poses["detect"], scale=0.5)
+    v, d = spoon_speeds(raw)
+    assert d.min() < 0.10 and v[d < 0.10].max() > 0.05        # the direct path is too fast there
+    gov = meal.govern(raw)
+    v2, d2 = spoon_speeds(gov)
+    assert np.allclose(gov.q, raw.sample(np.linspace(raw.times[0], raw.times[-1], 400))[0])
+    assert v2[d2 < 0.10].max() <= meal.params.near_face_speed_mps * 1.05
+    assert raw.duration < gov.duration < raw.duration * 10
+    assert np.allclose(gov.qd[[0, -1]], 0.0)
+
+
+def test_the_governor_leaves_moves_far_from_the_face_alone(meal):
+    raw = trapezoid(meal.poses["home"], meal.poses["ready_to_pick"], scale=0.5)
+    assert meal.govern(raw) is raw
+
+
+def test_the_feeding_parameters_load_and_are_checked(tmp_path):
+    assert load_feeding_params().centred_px == 20.0
+    p = tmp_path / "s.yaml"
+    p.write_text("feeding:\n  ibvs_period_s: 0\n")
+    with pytest.raises(DataFileError, match=r"s.yaml, line 1.*ibvs_period_s must be > 0"):
+        load_feeding_params(p)
+    with pytest.raises(ValueError):
+        FeedingParams(picks=())
