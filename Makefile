@@ -17,6 +17,7 @@ $(STAMP): pyproject.toml scripts/setup.sh scripts/system-packages.txt
 
 demo: setup
 	$(BIN)/robobk check models/feeding.net.yaml
+	$(BIN)/robobk simulate --bites 3
 
 test: setup
 	$(BIN)/python -m pytest -n $(JOBS) -q --doctest-modules petri tests
