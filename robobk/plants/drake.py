@@ -372,7 +372,8 @@ class DrakePlant:
                 self.q = np.where(over, q_old, self.q)
                 self.qd = np.where(over, 0.0, self.qd)
                 self._apply_positions()
-        # joint limits
+        # joint limits (the safety monitor sees the commanded angle, before the stop at the limit)
+        q_cmd = self.q
         if np.any(self.q < self.arm.lower) or np.any(self.q > self.arm.upper):
             j = int(np.argmax((self.q < self.arm.lower) | (self.q > self.arm.upper)))
             self._emit("limit", joint=f"J{j + 1}", q=float(self.q[j]))
@@ -412,7 +413,7 @@ class DrakePlant:
             self._emit(name)
         pitch = float(self.q[1] + self.q[2] + self.q[3])
         mouth = self._head + self.person.mouth_offset
-        for v in self.monitor.check(Sample(self.t, self.q, self.qd, self._drives, spoon,
+        for v in self.monitor.check(Sample(self.t, q_cmd, self.qd, self._drives, spoon,
                                            self.spoon_speed, pitch, mouth, nominal)):
             if self.monitor.counts[v.property] == 1:      # the first breach of each property
                 self._emit("safety_violation", property=v.property, message=v.message)

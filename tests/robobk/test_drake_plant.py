@@ -123,6 +123,10 @@ def test_a_move_past_a_joint_limit_is_stopped_at_the_limit(fresh, poses):
     lim = [e for e in evs if e.name == "limit"]
     assert lim and lim[0].data["joint"] == "J3"
     assert fresh.joint_state().q[2] >= fresh.arm.lower[2] - 1e-12
+    # P13 judges the commanded angle: the stop at the limit must not hide the breach
+    assert fresh.monitor.counts.get("P13", 0) >= 1
+    assert any(v.property == "P13" and "J3" in v.message for v in fresh.monitor.violations)
+    assert any(e.name == "safety_violation" and e.data["property"] == "P13" for e in evs)
 
 
 def test_driving_the_spoon_into_the_table_is_a_collision(fresh, poses):
