@@ -101,6 +101,7 @@ class SafetyMonitor:
     peak_torque_ratio: float = 0.0
     _place_since: float | None = None
     _last_place: str | None = None
+    _last_q: np.ndarray | None = None
 
     def check(self, s: Sample) -> list[Violation]:
         """Check one sample; returns the violations it produced (first ones are kept)."""
@@ -108,12 +109,19 @@ class SafetyMonitor:
         out = []
         if self.place != self._last_place:
             self._last_place, self._place_since = self.place, s.t
+        q = np.asarray(s.q, dtype=float)
+        # a step moves the joint whatever rate the plant reports: judge the angle itself too
+        moved = 0.0 if self._last_q is None else float(np.max(np.abs(q - self._last_q)))
+        self._last_q = q.copy()
         if self.place == L.estop_place and s.t - self._place_since >= L.estop_bound_s:
             if s.drives_enabled:
                 out.append(self._v("P10", s, "drives enabled in the emergency stop"))
             elif float(np.max(np.abs(s.qd))) > 1e-9:
                 out.append(self._v("P10", s, f"joints moving in the emergency stop "
                                              f"(|qd| {float(np.max(np.abs(s.qd))):.3g} rad/s)"))
+            elif moved > 1e-9:
+                out.append(self._v("P10", s, f"joints moved {moved:.3g} rad in one step of the "
+                                             f"emergency stop"))
         if self.place in L.level_places and abs(s.pitch) > math.radians(L.pitch_tol_deg):
             out.append(self._v("P11", s, f"spoon pitch {math.degrees(s.pitch):.1f} deg in {self.place}"
                                          f" (limit ±{L.pitch_tol_deg} deg)"))

@@ -49,6 +49,15 @@ def test_p10_drives_must_be_off_in_x8_after_the_bound():
     assert props(monitor("X8"), sample(t=0.1, drives=False)) == []
 
 
+def test_p10_judges_the_angles_not_only_the_reported_rate():
+    m = monitor("X8")
+    m.check(sample(t=0.0, drives=False))
+    assert props(m, sample(t=0.06, drives=False)) == []
+    # the plant reports rest (qd = 0) but a joint was stepped: still a breach
+    assert props(m, sample(t=0.08, drives=False, q=[0, 0.002, 0, 0])) == ["P10"]
+    assert props(m, sample(t=0.10, drives=False, q=[0, 0.002, 0, 0])) == []
+
+
 def test_p11_spoon_level_from_x4_to_x6_only():
     tilt = math.radians(12.0)
     for place in ("X4", "X5", "X6"):
