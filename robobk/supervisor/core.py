@@ -386,8 +386,12 @@ class Supervisor:
             sig = self.config.event_signals.get(ev.name)
             if sig:
                 self.post(sig, source=f"plant:{ev.name}", data=dict(ev.data))
+            # an emergency (this event's or another thread's) is handled before any action
+            # may react to a plant event, e.g. by starting its next move
+            self._preempt()
             for place, (action, ctx) in list(self._active.items()):
-                self._call(place, action.on_plant_event, ctx, ev)
+                if ctx.active:
+                    self._call(place, action.on_plant_event, ctx, ev)
         self.process()
         now = self.now()
         for place, (deadline, spec) in list(self._timers.items()):
@@ -396,9 +400,14 @@ class Supervisor:
                 self.post(spec.signal, source=f"timeout:{place}", data={"after_s": spec.seconds})
         self.process()
         for place, (action, ctx) in list(self._active.items()):
+            self._preempt()
             if ctx.active:
                 self._call(place, action.tick, ctx)
         self.process()
+
+    def _preempt(self) -> None:
+        if self.queue.urgent_pending():
+            self.process()
 
     def run(self, until: Callable[["Supervisor"], bool], max_time: float, dt: float | None = None,
             on_step: Callable[["Supervisor"], None] | None = None) -> bool:

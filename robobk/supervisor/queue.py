@@ -74,6 +74,11 @@ class EventQueue:
                 return self._normal.popleft()
             return None
 
+    def urgent_pending(self) -> bool:
+        """Whether an urgent event waits (posted by any thread)."""
+        with self._lock:
+            return bool(self._urgent)
+
     def clear(self) -> list[Event]:
         """Remove and return every queued event (urgent first)."""
         with self._lock:

@@ -222,6 +222,42 @@ def test_plant_events_map_to_signals(feeding_net):
     assert sup.fired[-3:] == ["u8_X2_X8", "u9_X8_X9", "u1_X9_X0"]
 
 
+class Chain(Action):
+    """Starts a move on entry and another after each ``move_done``."""
+
+    def __init__(self, starts):
+        self.starts = starts
+
+    def _go(self, ctx):
+        from robobk.motion import trapezoid
+        q = np.array(ctx.plant.joint_state().q)
+        self.starts.append(ctx.now())
+        self.mid = ctx.plant.move(trapezoid(q, q + np.array([0.01, 0.0, 0.0, 0.0])))
+
+    def start(self, ctx):
+        self._go(ctx)
+
+    def on_plant_event(self, ctx, ev):
+        if ev.name == "move_done":
+            self._go(ctx)
+
+
+def test_a_plant_fault_stops_the_robot_before_an_action_reacts_to_the_same_step():
+    starts = []
+    plant = IdealPlant()
+    sup = Supervisor(lamp_net(), plant,
+                     config=SupervisorConfig(strict_bindings=False, bindings={"off": "chain"}),
+                     actions={"chain": lambda: Chain(starts)})
+    duration = plant._move["traj"].duration
+    while plant.now() + plant.step_s < duration - 1e-9:
+        sup.step(plant.step_s)
+    assert len(starts) == 1 and plant.joint_state().moving
+    plant.inject("estop_pressed")
+    sup.step(plant.step_s)                  # estop_pressed and move_done arrive in one step
+    assert sup.place == "stop" and plant.estops == 1 and not plant.drives_enabled
+    assert len(starts) == 1, "an action started a move after the e-stop was pressed"
+
+
 def test_the_ideal_plant_meets_the_protocol():
     assert isinstance(IdealPlant(), Plant)
 
