@@ -45,6 +45,9 @@ def rerun_meal(records):
         raise DataFileError(None, "line 1", "a start record written by robobk simulate "
                             "(only a simulated meal can be re-run)",
                             f"runner {meta.get('runner')!r}")
+    if not isinstance(meta.get("bites"), int) or isinstance(meta.get("bites"), bool):
+        raise DataFileError(None, "line 1", "the number of bites in the start record's meta",
+                            repr(meta.get("bites")))
     scenario = meta.get("scenario")
     result = run_meal(bites=meta["bites"], scenario=scenario, person=meta.get("person_file"),
                       seed=meta.get("seed", 0), camera=False, net_path=meta.get("net_file"),

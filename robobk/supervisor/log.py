@@ -94,6 +94,8 @@ def _default(obj):
 def read_log(path) -> list[dict]:
     """Read a JSONL log; a malformed line raises :class:`DataFileError` naming it."""
     p = Path(path)
+    if p.is_dir():
+        raise DataFileError(str(p), None, "a log file", "a directory")
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -110,7 +112,27 @@ def read_log(path) -> list[dict]:
             raise DataFileError(str(p), f"line {i}", "one JSON object per line", exc.msg) from None
         if not isinstance(rec, dict) or "kind" not in rec:
             raise DataFileError(str(p), f"line {i}", "a record with a 'kind'", line[:60])
+        _check_record(rec, str(p), i)
         out.append(rec)
     if not out or out[0]["kind"] != "start":
         raise DataFileError(str(p), "line 1", "a 'start' record first", "no start record")
     return out
+
+
+#: Keys (and their JSON types) that the records replay reads must carry.
+_REQUIRED = {
+    "fire": {"event": dict, "transition": str, "marking": dict},
+    "reject": {"event": dict, "reason": str},
+    "forced": {"marking_before": dict},
+}
+
+
+def _check_record(rec, path, line) -> None:
+    for key, typ in _REQUIRED.get(rec["kind"], {}).items():
+        if not isinstance(rec.get(key), typ):
+            raise DataFileError(path, f"line {line}", f"a {rec['kind']!r} record with {key!r} "
+                                f"({typ.__name__})", "no such key" if key not in rec
+                                else f"{type(rec[key]).__name__} {rec[key]!r}"[:80])
+    if "event" in _REQUIRED.get(rec["kind"], {}) and not isinstance(rec["event"].get("signal"), str):
+        raise DataFileError(path, f"line {line}", "an event with a 'signal' (string)",
+                            repr(rec["event"])[:80])

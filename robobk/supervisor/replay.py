@@ -83,7 +83,12 @@ def replay_events(records, net, emergency_label: str | None = None) -> ReplayRes
     for rec in records[1:]:
         kind = rec["kind"]
         if kind == "forced":
-            sup.inject_marking(rec["marking_before"])
+            try:
+                sup.inject_marking(rec["marking_before"])
+            except (KeyError, ValueError, TypeError) as exc:
+                raise DataFileError(None, f"forced record at t={rec.get('t')}",
+                                    f"a marking over the places of net {net.name!r}",
+                                    str(exc).strip("'\"")) from None
             continue
         if kind not in ("fire", "reject"):
             continue

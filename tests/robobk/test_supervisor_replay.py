@@ -81,3 +81,21 @@ def test_only_a_simulated_meal_can_be_rerun(tmp_path, capsys):
     random_run(tmp_path / "log.jsonl")
     assert main(["replay", str(tmp_path / "log.jsonl"), "--rerun"]) == 2
     assert "only a simulated meal can be re-run" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("records, what", [
+    ([{"kind": "fire"}], "line 2: expected a 'fire' record with 'event'"),
+    ([{"kind": "reject", "event": {"signal": 5}, "reason": "x"}], "line 2: expected an event with a 'signal'"),
+    ([{"kind": "forced", "marking_before": {"X99": 3}}], "a marking over the places of net"),
+])
+def test_a_log_with_broken_records_is_bad_input_not_a_traceback(tmp_path, capsys, records, what):
+    start = {"kind": "start", "t": 0.0, "net_file": str(NET_FILE)}
+    (tmp_path / "k.jsonl").write_text("\n".join(json.dumps(r) for r in [start] + records) + "\n")
+    assert main(["replay", str(tmp_path / "k.jsonl")]) == 2
+    assert what in capsys.readouterr().err
+    start["meta"] = {"runner": "robobk simulate"}
+    (tmp_path / "m.jsonl").write_text(json.dumps(start) + "\n")
+    assert main(["replay", str(tmp_path / "m.jsonl"), "--rerun"]) == 2
+    assert "the number of bites" in capsys.readouterr().err
+    assert main(["replay", str(tmp_path)]) == 2
+    assert "expected a log file, found a directory" in capsys.readouterr().err
