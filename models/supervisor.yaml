@@ -38,3 +38,15 @@ feeding:
   near_face_speed_mps: 0.03    # ... every move is slowed so the spoon stays under this speed
   via_deg: [-30.0, 110.0, -110.0, 0.0]   # waypoint between the bowl and the face: spoon level,
                                          # clear of the face (the direct joint path passes 6 cm from it)
+
+# Runtime safety properties P10-P13 (shared/spec/feeding-net.md), checked by the plant at every
+# simulation step (read by robobk.safety.load_safety_limits); a breach fails the run.
+safety:
+  estop_place: X8              # P10: in this place, from estop_bound_s after entering it,
+  estop_bound_s: 0.05          #      the drives are off and no joint moves
+  level_places: [X4, X5, X6]   # P11: from the end of X3 to the end of X6 ...
+  pitch_tol_deg: 10.0          #      ... the spoon's pitch stays within this
+  near_face_m: 0.10            # P12: within this distance of the mouth ...
+  max_speed_near_face_mps: 0.05  #    ... the spoon moves no faster than this,
+  keepout_m: 0.02              #      and never comes this close to the mouth point
+  speed_tol_mps: 0.0001        #      (numerical tolerance of the speed check)

@@ -41,12 +41,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SafetyLimits", "Sample", "Violation", "SafetyMonitor"]
+__all__ = ["SafetyLimits", "Sample", "Violation", "SafetyMonitor", "load_safety_limits"]
 
 
 @dataclass(frozen=True)
 class SafetyLimits:
-    """Thresholds of P10–P13 (a scenario may tighten them)."""
+    """Thresholds of P10–P13, as data: ``models/supervisor.yaml``, key ``safety``."""
 
     estop_place: str = "X8"
     estop_bound_s: float = 0.05
@@ -56,6 +56,31 @@ class SafetyLimits:
     max_speed_near_face_mps: float = 0.05
     keepout_m: float = 0.02
     speed_tol_mps: float = 1e-4
+
+    def __post_init__(self):
+        for k in ("estop_bound_s", "pitch_tol_deg", "near_face_m", "max_speed_near_face_mps",
+                  "keepout_m"):
+            if not getattr(self, k) > 0:
+                raise ValueError(f"{k} must be more than 0, found {getattr(self, k)}")
+        if self.speed_tol_mps < 0:
+            raise ValueError(f"speed_tol_mps must be >= 0, found {self.speed_tol_mps}")
+        if self.keepout_m >= self.near_face_m:
+            raise ValueError(f"keepout_m ({self.keepout_m}) must be less than near_face_m "
+                             f"({self.near_face_m})")
+
+
+def load_safety_limits(path=None) -> SafetyLimits:
+    """The ``safety`` section of ``models/supervisor.yaml`` (or ``path``).
+
+    Raises
+    ------
+    DataFileError
+        Naming file, line, what was expected and what was found.
+    """
+    from .schema import load_dataclass
+    from .supervisor.config import SUPERVISOR_FILE
+
+    return load_dataclass(SafetyLimits, path or SUPERVISOR_FILE, ("safety",))
 
 
 @dataclass

@@ -24,6 +24,7 @@ from pathlib import Path
 from petri.io import load_net
 
 from .person import PersonScript, load_person
+from .safety import load_safety_limits
 from .supervisor import JsonlLog, MemoryLog, Supervisor, load_config
 from .supervisor.actions import Meal, feeding_actions, load_feeding_params
 
@@ -81,12 +82,13 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
     script = person if isinstance(person, PersonScript) else load_person(person)
     config = load_config(supervisor_path)
     params = load_feeding_params(supervisor_path)
+    limits = load_safety_limits(supervisor_path)
     poses = load_poses(scenario=sc)
     opts = DrakePlantOptions(camera=camera, seed=seed, **({"step_s": step_s} if step_s else {}))
     if plant is None:
-        plant = DrakePlant(sc, script, opts, meshcat=meshcat, q0=poses["home"])
+        plant = DrakePlant(sc, script, opts, meshcat=meshcat, q0=poses["home"], limits=limits)
     else:
-        plant.reset(poses["home"], script, camera=camera)
+        plant.reset(poses["home"], script, camera=camera, limits=limits)
     meal = Meal(bites=bites, poses=poses, scenario=sc, params=params, arm=plant.arm)
     log = JsonlLog(log_path) if log_path is not None else MemoryLog()
     meta = {"runner": "robobk simulate", "bites": bites, "scenario": str(sc.path("scene").parent / "scenario.yaml")

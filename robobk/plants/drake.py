@@ -34,7 +34,7 @@ import numpy as np
 
 from ..kinematics import default_arm, spoon_pitch, spoon_position
 from ..person import PersonScript, PersonState
-from ..safety import SafetyLimits, SafetyMonitor, Sample
+from ..safety import SafetyLimits, SafetyMonitor, Sample, load_safety_limits
 from .base import CameraFrame, JointState, PlantEvent
 
 __all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
@@ -169,18 +169,21 @@ class DrakePlant:
         frames = scene_frames(self.scenario)
         self._mouth_W0 = frames[self.scenario.frames.mouth][:3, 3]
         self.bowl_W = frames[self.scenario.frames.bowl][:3, 3]
-        self._limits = limits or SafetyLimits()
+        self._limits = limits or load_safety_limits()
         if meshcat is not None:
             # look at the arm, the bowl and the person from the side
             meshcat.SetCameraPose(np.array([0.35, -0.95, 0.55]), np.array([0.15, 0.0, 0.18]))
         self.reset(q0, person)
 
-    def reset(self, q0=None, person: PersonScript | None = None, camera: bool | None = None) -> None:
+    def reset(self, q0=None, person: PersonScript | None = None, camera: bool | None = None,
+              limits: SafetyLimits | None = None) -> None:
         """Start afresh at ``q0`` (time 0, drives on, nothing loaded) without rebuilding Drake.
 
         ``person`` replaces the person script (default: keep it); ``camera``
-        switches rendering (default: keep the current setting).
+        switches rendering and ``limits`` the safety thresholds (default: keep them).
         """
+        if limits is not None:
+            self._limits = limits
         script = person if person is not None else getattr(self, "person", None)
         script = script.script if isinstance(script, PersonState) else (script or PersonScript())
         self.person = PersonState(script, self.person_xyz, self._mouth_W0 - self.person_xyz,

@@ -89,3 +89,22 @@ def test_the_first_violation_is_kept_and_the_rest_counted():
     s = m.summary()
     assert s["peak_speed_near_face_mps"] == pytest.approx(0.2)
     assert s["min_mouth_distance_m"] == pytest.approx(0.08)
+
+
+def test_the_thresholds_are_data_and_a_bad_one_names_its_line(tmp_path):
+    from robobk.errors import DataFileError
+    from robobk.safety import load_safety_limits
+    from robobk.supervisor.config import SUPERVISOR_FILE
+
+    text = SUPERVISOR_FILE.read_text()
+    good = tmp_path / "good.yaml"
+    good.write_text(text.replace("pitch_tol_deg: 10.0", "pitch_tol_deg: 7.5"))
+    assert load_safety_limits(good).pitch_tol_deg == 7.5
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("keepout_m: 0.02", "keepout_m: -0.02"))
+    line = next(i for i, x in enumerate(bad.read_text().splitlines(), 1) if "keepout_m" in x)
+    with pytest.raises(DataFileError, match=rf"bad.yaml, line \d+.*keepout_m"):
+        load_safety_limits(bad)
+    bad.write_text(text.replace("keepout_m: 0.02", "keepout_m: near"))
+    with pytest.raises(DataFileError, match=rf"line {line}"):
+        load_safety_limits(bad)
