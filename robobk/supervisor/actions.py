@@ -359,7 +359,8 @@ class ApproachMouth(_Moves):
         line = cartesian_line(start, feed, pitch, f.elbow, meal.arm, meal.scale,
                               v_lin=f.linear_speed_mm_s / 1000.0,
                               a_lin=f.linear_accel_mm_s2 / 1000.0)
-        return [self.to_joints(q_start), line]
+        # governed like every other move: a fast scenario speed must not reach the face
+        return [self.to_joints(q_start), meal.govern(line)]
 
     def done(self, ctx):
         ctx.emit("u5")
@@ -384,9 +385,9 @@ class Retract(_Moves):
         start = _feed_points(meal)[0] if meal.face is not None else pos
         if np.linalg.norm(start - pos) < 1e-4:
             return []
-        return [cartesian_line(pos, start, math.radians(f.pitch_deg), f.elbow, meal.arm, meal.scale,
-                               v_lin=f.linear_speed_mm_s / 1000.0,
-                               a_lin=f.linear_accel_mm_s2 / 1000.0)]
+        return [meal.govern(cartesian_line(pos, start, math.radians(f.pitch_deg), f.elbow, meal.arm,
+                                           meal.scale, v_lin=f.linear_speed_mm_s / 1000.0,
+                                           a_lin=f.linear_accel_mm_s2 / 1000.0))]
 
     def done(self, ctx):
         ctx.emit("u10" if self.meal.finished else "u7")

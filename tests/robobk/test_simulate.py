@@ -85,19 +85,33 @@ def test_a_bad_scenario_is_bad_input_naming_file_and_line(tmp_path, capsys):
     assert code == 2 and f"{bad}, line" in out.err and "Traceback" not in out.err
 
 
-def test_an_unsafe_approach_fails_the_run(tmp_path, capsys):
+def test_a_fast_approach_speed_in_the_scenario_is_still_slowed_near_the_face(tmp_path, capsys):
     models = tmp_path / "models"
     shutil.copytree(MODELS, models)
     sc = models / "scenario.yaml"
     sc.write_text(sc.read_text().replace("linear_speed_mm_s: 30.0", "linear_speed_mm_s: 90.0")
                   .replace("linear_accel_mm_s2: 60.0", "linear_accel_mm_s2: 200.0"))
+    assert "linear_speed_mm_s: 90.0" in sc.read_text()
     code, out = simulate(capsys, "--bites", "1", "--scenario", str(sc), "--no-camera", "--json",
+                         "--out", str(tmp_path / "run"))
+    s = json.loads(out.out)
+    assert code == 0 and s["violations"] == [] and s["bites_delivered"] == 1
+    assert 0 < s["peak_speed_near_face_mps"] <= 0.05
+
+
+def test_an_unsafe_run_fails(tmp_path, capsys):
+    # P12's speed limit as data, set below the speed the actions slow the spoon to near the face
+    cfg = tmp_path / "supervisor.yaml"
+    text = (MODELS / "supervisor.yaml").read_text()
+    assert "max_speed_near_face_mps: 0.05" in text
+    cfg.write_text(text.replace("max_speed_near_face_mps: 0.05", "max_speed_near_face_mps: 0.02"))
+    code, out = simulate(capsys, "--bites", "1", "--config", str(cfg), "--no-camera", "--json",
                          "--out", str(tmp_path / "run"))
     assert code == 1
     s = json.loads(out.out)
     assert s["safety_verdict"] == "fail"
     assert [v["property"] for v in s["violations"]] == ["P12"]
-    assert s["violations"][0]["place"] in ("X5", "X7")
+    assert "limit 0.02 m/s" in s["violations"][0]["message"]
     # the plant reports the breach and the supervisor stops the robot
     assert s["final_place"] == "X8" and s["drives_enabled"] is False
     assert [f["event"] for f in s["faults"]] == ["safety_violation"]
