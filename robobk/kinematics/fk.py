@@ -126,9 +126,14 @@ def spoon_position(q, arm: Arm | None = None):
 
 
 def spoon_pitch(q):
-    """Spoon pitch θ₂+θ₃+θ₄ (rad) above the horizontal; 0 is level."""
+    """Spoon pitch θ₂+θ₃+θ₄ (rad) above the horizontal, wrapped into (−π, π]; 0 is level.
+
+    The sum of three joint angles within their limits spans more than a turn:
+    a level spoon can read 2π unwrapped.
+    """
     q = np.asarray(q, dtype=float)
-    return q[..., 1] + q[..., 2] + q[..., 3]
+    s = q[..., 1] + q[..., 2] + q[..., 3]
+    return np.pi - np.mod(np.pi - s, 2 * np.pi)
 
 
 def jacobian(q, arm: Arm | None = None):

@@ -414,7 +414,7 @@ class DrakePlant:
             if name == "bite_taken":
                 self.spoon_loaded = False
             self._emit(name)
-        pitch = float(self.q[1] + self.q[2] + self.q[3])
+        pitch = float(spoon_pitch(self.q))
         mouth = self._head + self.person.mouth_offset
         for v in self.monitor.check(Sample(self.t, q_cmd, self.qd, self._drives, spoon,
                                            self.spoon_speed, pitch, mouth, nominal)):

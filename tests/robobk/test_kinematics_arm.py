@@ -188,3 +188,24 @@ def test_unknown_coupling_joint_is_rejected(tmp_path):
 def test_missing_arm_file_is_a_data_error(tmp_path):
     with pytest.raises(DataFileError, match="no such file"):
         load_arm(tmp_path / "nope.yaml")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.tuples(st.floats(-3.1, 3.1), st.floats(-2.5, 2.5), st.floats(-2.7, 2.7),
+                 st.floats(-3.1, 3.1)))
+def test_the_spoon_pitch_is_the_angle_of_the_spoon_frame(qt):
+    # the pitch P11 and the food check read: the angle of the spoon's x axis above the
+    # horizontal, taken from the DH product, not the raw sum of three joint angles
+    q = np.array(qt)
+    T = forward_product(q)
+    horiz = T[0, 0] * math.cos(q[0]) + T[1, 0] * math.sin(q[0])
+    want = math.atan2(T[2, 0], horiz)
+    got = float(spoon_pitch(q))
+    assert -math.pi < got <= math.pi
+    assert abs(got - want) < 1e-9 or abs(abs(got - want) - 2 * math.pi) < 1e-9   # ±π is one angle
+
+
+def test_a_level_spoon_on_a_folded_arm_reads_level():
+    q = np.radians([0.0, 140.0, 60.0, 160.0])      # within the limits; θ₂+θ₃+θ₄ = 360°
+    assert ARM.within_limits(q)
+    assert float(spoon_pitch(q)) == pytest.approx(0.0, abs=1e-12)
