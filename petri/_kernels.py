@@ -451,7 +451,7 @@ def count_level_safe(cur, ncur, nxt, table, pre, post, inh, cap1, io, budget, KW
     """
     T = pre.shape[0]
     W = pre.shape[1]
-    B = 256
+    B = max(4, min(256, 16384 // max(T, 1)))
     pos = io[1]
     nn = io[2]
     nt = io[3]

@@ -76,7 +76,8 @@ sys.path.insert(0, {root!r})
 from verification.bench_petri import _net_spec
 from petri.fast import count_states
 net = _net_spec({kind!r}, {arg!r})
-count_states(net if {warm} else _net_spec("phil", 3))  # load the compiled kernels
+for small in (_net_spec("phil", 3), _net_spec("feeding", 1)):  # load (or compile) the kernels
+    count_states(small)
 base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 c = count_states(net)
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
@@ -88,7 +89,7 @@ print(json.dumps({{"states": c.states, "edges": c.edges, "deadlocks": c.deadlock
 
 
 def ours(kind, arg, timeout=900):
-    code = _CHILD.format(root=str(ROOT), kind=kind, arg=arg, warm=False)
+    code = _CHILD.format(root=str(ROOT), kind=kind, arg=arg)
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout)
     if r.returncode != 0:
         raise RuntimeError(f"our run on {kind} {arg} failed: {r.stderr.strip()[-500:]}")

@@ -56,14 +56,13 @@ def run_spin(net, *, bfs: bool = True, workdir=None, memory_mb: int = 8192,
                            text=True, timeout=timeout)
         if r.returncode != 0:
             raise SpinError(f"compiling pan failed: {r.stderr.strip()[:400]}")
-        args = ["./pan", "-c0", f"-w{hash_bits}"]
-        if not bfs:
-            args.append("-m10000000")
+        # the depth limit applies to BFS too: the composed model's depth grows with k
+        args = ["./pan", "-c0", f"-w{hash_bits}", "-m20000000"]
         t0 = time.perf_counter()
         r = subprocess.run(args, cwd=d, capture_output=True, text=True, timeout=timeout)
         wall = time.perf_counter() - t0
         out = r.stdout + r.stderr
-        if "Search not completed" in out or "aborting" in out:
+        if "Search not completed" in out or "aborting" in out or "max search depth too small" in out:
             raise SpinError("SPIN's search did not complete: " + out.strip()[:400])
         m = re.search(r"(\d+) states, stored", out)
         if not m:

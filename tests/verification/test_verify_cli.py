@@ -71,3 +71,17 @@ def test_composed_model_with_spin(tmp_path, capsys):
 
 def test_state_limit_exits_3(tmp_path):
     assert main(["verify", FEED, "--max-states", "5", "--out", str(tmp_path)]) == 3
+
+
+def test_unbounded_net_fails_with_the_growing_place(tmp_path, capsys):
+    (tmp_path / "counter.net.yaml").write_text(
+        "format: robobk-net/1\nname: counter\nplaces: [{name: run}, {name: count}]\n"
+        "transitions:\n- {name: tick, inputs: [run], outputs: [run, count]}\ninitial: {run: 1}\n")
+    (tmp_path / "counter.properties.yaml").write_text(
+        "format: robobk-properties/1\nproperties:\n"
+        "  - {id: C1, text: bounded count, formula: AG (count <= 3)}\n")
+    assert main(["verify", str(tmp_path / "counter.net.yaml"), "--out", str(tmp_path / "r"),
+                 "--json"]) == 1
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["bounded"] is False and rep["unbounded_places"] == ["count"]
+    assert rep["properties"][0]["holds"] is False and rep["properties"][0]["trace"] == ["tick"]
