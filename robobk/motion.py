@@ -68,6 +68,9 @@ class JointTrajectory:
             raise ValueError(f"q must have shape ({t.shape[0]}, 4), found {q.shape}")
         if t.size < 1 or np.any(np.diff(t) <= 0):
             raise ValueError("times must be non-empty and strictly increasing")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q))):
+            # a NaN (an unreachable IK point, a lost detection) must never reach a motor
+            raise ValueError("times and q must be finite numbers, found NaN or infinity")
         if self.qd is None:
             qd = np.zeros_like(q)
             if t.size > 2:
@@ -76,6 +79,8 @@ class JointTrajectory:
             qd = np.asarray(self.qd, dtype=float)
             if qd.shape != q.shape:
                 raise ValueError(f"qd must have shape {q.shape}, found {qd.shape}")
+            if not np.all(np.isfinite(qd)):
+                raise ValueError("qd must be finite numbers, found NaN or infinity")
         object.__setattr__(self, "times", t)
         object.__setattr__(self, "q", q)
         object.__setattr__(self, "qd", qd)

@@ -168,3 +168,14 @@ def test_sampling_reproduces_the_analytic_profile_between_knots():
                            0.5 * a * ta ** 2 + v * (t[:, None] - ta)))
     assert np.max(np.abs(q - qe)) < 1e-12
     assert np.max(np.abs(qd)) <= np.max(np.abs(v)) + 1e-12
+
+
+def test_a_trajectory_with_nan_or_infinity_is_refused():
+    q0 = np.zeros(4)
+    bad = np.array([np.nan, 0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="finite"):
+        trapezoid(q0, bad)
+    with pytest.raises(ValueError, match="finite"):
+        JointTrajectory(np.array([0.0, 1.0]), np.array([q0, q0 + np.inf]))
+    with pytest.raises(ValueError, match="finite"):
+        JointTrajectory(np.array([0.0, 1.0]), np.array([q0, q0]), np.array([q0, bad]))
