@@ -117,6 +117,12 @@ def inverse(position, pitch: float = 0.0, elbow: str = "up", arm: Arm | None = N
     q, _ = inverse_many(p, pitch, elbow, arm, check_limits=False)
     if np.any(np.isnan(q)):
         D = arm.d[1] + arm.d[2] + arm.d[3]
+        rho = float(np.hypot(p[0], p[1]))
+        if rho < abs(D):
+            raise Unreachable(
+                f"target {np.round(p, 4).tolist()} m is out of reach: it lies {rho * 1000:.2f} mm "
+                f"from the base axis, expected at least the arm's lateral offset "
+                f"{abs(D) * 1000:.2f} mm", reason="out of reach")
         rp = np.sqrt(max(p[0] ** 2 + p[1] ** 2 - D * D, 0.0))
         r = rp - arm.a[3] * np.cos(pitch)
         z = p[2] - arm.d[0] - arm.a[3] * np.sin(pitch)

@@ -209,3 +209,11 @@ def test_a_level_spoon_on_a_folded_arm_reads_level():
     q = np.radians([0.0, 140.0, 60.0, 160.0])      # within the limits; θ₂+θ₃+θ₄ = 360°
     assert ARM.within_limits(q)
     assert float(spoon_pitch(q)) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_target_on_the_base_axis_is_out_of_reach_for_the_right_reason():
+    # its wrist centre would be well inside the arm's annulus: the reason is the lateral offset
+    with pytest.raises(Unreachable) as e:
+        inverse([0.0, 0.0, 0.30])
+    assert e.value.reason == "out of reach"
+    assert "from the base axis" in str(e.value)
