@@ -513,8 +513,20 @@ class _Ctx:
         return out
 
 
+def _graph(g):
+    from .net import Net
+
+    if isinstance(g, Net):
+        from .fast import reachability_graph
+
+        return reachability_graph(g)
+    return g
+
+
 def sat(g, formula) -> np.ndarray:
-    """Boolean vector over the states of ``g``: where ``formula`` holds."""
+    """Boolean vector over the states of ``g`` (a reachability graph, or a net
+    to explore first): where ``formula`` holds."""
+    g = _graph(g)
     f = parse(formula, g.net) if isinstance(formula, str) else formula
     return _Ctx(g).sat(f)
 
@@ -653,11 +665,15 @@ def _explain(ctx, f, s, path):
 def check(g, formula) -> CheckResult:
     """Check ``formula`` at the initial state of ``g`` and explain the verdict.
 
+    ``g`` is a :class:`~petri.fast.ReachabilityGraph`, or a net (explored
+    first); ``formula`` a string or a parsed tree.
+
     A failed formula gets a counterexample (a witness of its negation in
     negation normal form: ``AG φ`` fails along a shortest path to a ``¬φ``
     state, ``AF φ`` along a lasso or a path to a deadlock that avoids ``φ``);
     a holding existential formula gets a witness.
     """
+    g = _graph(g)
     f = parse(formula, g.net) if isinstance(formula, str) else formula
     ctx = _Ctx(g)
     holds = bool(ctx.sat(f)[0])

@@ -163,3 +163,11 @@ def test_integer_atoms():
     assert check(g, "AG (2*lock <= 2)").holds
     assert not check(g, "AG (idle1 + idle2 >= 2)").holds
     assert check(g, "EF enabled(leave2)").holds
+
+
+def test_package_level_functions_take_a_net():
+    import petri
+
+    assert petri.check(mutex_net(), "AG !(crit1 & crit2)").holds
+    assert bool(petri.sat(mutex_net(), "lock")[0])
+    assert petri.p_invariants(mutex_net())
