@@ -97,3 +97,31 @@ def test_bad_property_files_are_named():
 def test_state_space_lines_format():
     g = reachability_graph(load_net(MCC / "TokenRing-PT-005" / "model.pnml"))
     assert state_space_lines(g)[0] == "STATE_SPACE STATES 166 TECHNIQUES EXPLICIT SEQUENTIAL_PROCESSING"
+
+
+# The verdict file states REVERSIBLE true for the Peterson family with "No explanation"; on the
+# P/T instance our graph (state and edge counts equal to the oracle's) has two terminal
+# components and the initial marking in neither (docs/verification.md).
+DISAGREE = {("Peterson-PT-2", "REVERSIBLE")}
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_behaviour_matches_the_generic_verdicts(model):
+    from petri.behaviour import behaviour, terminal_components
+
+    g = reachability_graph(load_net(MCC / model / "model.pnml"))
+    b = behaviour(g)
+    ours = {"SAFE": b["safe"], "DEADLOCK": b["deadlocks"] > 0, "REVERSIBLE": b["reversible"],
+            "QUASI_LIVE": b["quasi_live"], "LIVE": b["live"]}
+    text = (MCC / model / "GenericPropertiesVerdict.xml").read_text()
+    for ref, mine in ours.items():
+        m = re.search(rf'reference="{ref}" value="(\w+)">\s*<explanation>([^<]*)', text)
+        value, why = m.group(1), m.group(2)
+        if value == "unknown":
+            continue
+        want = value == "true" and "false in the P/T unfolding" not in why
+        if (model, ref) in DISAGREE:
+            comp, nc, terminal = terminal_components(g)
+            assert mine is False and not terminal[comp[0]] and terminal.sum() == 2
+            continue
+        assert mine == want, (model, ref, why)
