@@ -147,31 +147,35 @@ class SafetyMonitor:
             elif moved > 1e-9:
                 out.append(self._v("P10", s, f"joints moved {moved:.3g} rad in one step of the "
                                              f"emergency stop"))
-        if self.place in L.level_places and abs(s.pitch) > math.radians(L.pitch_tol_deg):
+        if self.place in L.level_places and not abs(s.pitch) <= math.radians(L.pitch_tol_deg):
             out.append(self._v("P11", s, f"spoon pitch {math.degrees(s.pitch):.1f} deg in {self.place}"
                                          f" (limit ±{L.pitch_tol_deg} deg)"))
         d = float(np.linalg.norm(s.spoon_W - s.mouth_W))
-        self.min_mouth_distance_m = min(self.min_mouth_distance_m, d)
-        if d < L.near_face_m:
-            self.peak_speed_near_face_mps = max(self.peak_speed_near_face_mps, s.spoon_speed)
-            if s.spoon_speed > L.max_speed_near_face_mps + L.speed_tol_mps:
+        if math.isfinite(d):
+            self.min_mouth_distance_m = min(self.min_mouth_distance_m, d)
+        # every comparison fails closed: a NaN distance, speed or angle is a breach
+        if not d >= L.near_face_m:
+            if math.isfinite(s.spoon_speed):
+                self.peak_speed_near_face_mps = max(self.peak_speed_near_face_mps, s.spoon_speed)
+            if not s.spoon_speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
                 out.append(self._v("P12", s, f"spoon at {s.spoon_speed:.3f} m/s, {d:.3f} m from the "
                                              f"mouth (limit {L.max_speed_near_face_mps} m/s within "
                                              f"{L.near_face_m} m)"))
-        if d < L.keepout_m:
+        if not d >= L.keepout_m:
             out.append(self._v("P12", s, f"spoon {d:.4f} m from the mouth point (keep-out {L.keepout_m} m)"))
-        lo = s.q < self.lower - 1e-9
-        hi = s.q > self.upper + 1e-9
-        if lo.any() or hi.any():
-            j = int(np.argmax(lo | hi))
+        outside = ~((s.q >= self.lower - 1e-9) & (s.q <= self.upper + 1e-9))
+        if outside.any():
+            j = int(np.argmax(outside))
             out.append(self._v("P13", s, f"J{j + 1} at {math.degrees(s.q[j]):.2f} deg outside "
                                          f"[{math.degrees(self.lower[j]):.1f}, "
                                          f"{math.degrees(self.upper[j]):.1f}]"))
         ratio = np.abs(s.torque) / self.capacity
-        r = float(np.max(ratio))
-        self.peak_torque_ratio = max(self.peak_torque_ratio, r)
-        if r > 1.0:
-            j = int(np.argmax(ratio))
+        bad = ~(ratio <= 1.0)                              # NaN (broken dynamics) fails too
+        finite = ratio[np.isfinite(ratio)]
+        if finite.size:
+            self.peak_torque_ratio = max(self.peak_torque_ratio, float(np.max(finite)))
+        if bad.any():
+            j = int(np.argmax(bad))
             out.append(self._v("P13", s, f"J{j + 1} needs {abs(s.torque[j]):.3f} N·m, the motor gives "
                                          f"{self.capacity[j]:.3f} N·m"))
         for v in out:

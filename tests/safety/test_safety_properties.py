@@ -80,6 +80,19 @@ def test_p13_joint_limits_and_motor_capacity():
     assert props(monitor("X2"), sample(torque=[0, -1.25, 2.4, 0.039])) == []
 
 
+def test_every_check_fails_closed_on_nan():
+    nan = float("nan")
+    assert props(monitor("X2"), sample(q=[0, nan, 0, 0])) == ["P13"]
+    assert props(monitor("X2"), sample(torque=[0, nan, 0, 0])) == ["P13"]
+    assert props(monitor("X5"), sample(pitch=nan)) == ["P11"]
+    assert props(monitor("X5"), sample(spoon=(nan, 0, 0.30))) == ["P12"]
+    assert props(monitor("X5"), sample(spoon=(0.17, 0, 0.30), speed=nan)) == ["P12"]
+    m = monitor("X2")
+    m.check(sample(torque=[0, 0.63, 0, 0]))
+    m.check(sample(torque=[0, nan, 0, 0]))
+    assert m.summary()["peak_torque_ratio"] == pytest.approx(0.5)
+
+
 def test_the_first_violation_is_kept_and_the_rest_counted():
     m = monitor("X5")
     for t in (1.0, 1.1, 1.2):
