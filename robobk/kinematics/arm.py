@@ -150,6 +150,14 @@ class Arm:
             if x.speed.max_steps_per_s <= 0 or x.speed.accel_steps_per_s2 <= 0:
                 raise DataFileError(file, where("joints", i, "speed"), "positive rates",
                                     str(x.speed))
+            t = x.torque
+            if not (t.holding_Nm > 0 and t.reduction > 0 and 0 < t.eta <= 1):
+                # a zero capacity would make the P13 torque check divide by zero and pass NaN
+                raise DataFileError(file, where("joints", i, "torque"),
+                                    "holding_Nm > 0, reduction > 0 and 0 < eta <= 1", str(t))
+            if x.urdf.sign not in (1.0, -1.0):
+                raise DataFileError(file, where("joints", i, "urdf", "sign"), "1 or -1",
+                                    str(x.urdf.sign))
         if not (abs(self.alpha[0] - math.pi / 2) < 1e-9 and np.allclose(self.alpha[1:], 0)):
             raise DataFileError(file, where("joints"),
                                 "alpha = (90, 0, 0, 0) (the closed forms assume it)",

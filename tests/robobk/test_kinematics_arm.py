@@ -217,3 +217,14 @@ def test_a_target_on_the_base_axis_is_out_of_reach_for_the_right_reason():
         inverse([0.0, 0.0, 0.30])
     assert e.value.reason == "out of reach"
     assert "from the base axis" in str(e.value)
+
+
+@pytest.mark.parametrize("old, new", [("holding_Nm: 0.28", "holding_Nm: 0.0"), ("eta: 0.9}", "eta: 1.5}")])
+def test_an_arm_file_without_motor_capacity_is_rejected(tmp_path, old, new):
+    # a zero capacity would turn the P13 torque check into 0/0 = NaN
+    text = open(ARM.file).read()
+    assert old in text
+    bad = tmp_path / "arm.yaml"
+    bad.write_text(text.replace(old, new, 1))
+    with pytest.raises(DataFileError, match=r"arm.yaml, line \d+: expected holding_Nm > 0"):
+        load_arm(bad)
