@@ -73,6 +73,10 @@ def run(args) -> int:
 
     if args.bites < 0:
         raise RobobkError(f"--bites: expected a number of bites >= 0, found {args.bites}")
+    if args.max_time is not None and not args.max_time > 0:
+        raise RobobkError(f"--max-time: expected simulated seconds > 0, found {args.max_time}")
+    if args.meshcat_hold < 0:
+        raise RobobkError(f"--meshcat-hold: expected seconds >= 0, found {args.meshcat_hold}")
     out = Path(args.out) if args.out else Path("runs") / time.strftime("simulate-%Y%m%d-%H%M%S")
     out.mkdir(parents=True, exist_ok=True)
     log_path = out / "log.jsonl"

@@ -78,6 +78,16 @@ def test_a_missing_person_script_is_bad_input(tmp_path, capsys):
     assert code == 2 and "no such file" in out.err
 
 
+@pytest.mark.parametrize("argv, what", [(["--bites", "-1"], "--bites"),
+                                        (["--max-time", "-5"], "--max-time"),
+                                        (["--max-time", "nan"], "--max-time"),
+                                        (["--meshcat-hold", "-1"], "--meshcat-hold")])
+def test_a_negative_count_or_time_is_bad_input(tmp_path, capsys, argv, what):
+    code, out = simulate(capsys, *argv, "--no-camera", "--out", str(tmp_path / "run"))
+    assert code == 2 and f"{what}: expected" in out.err and "Traceback" not in out.err
+    assert not (tmp_path / "run" / "log.jsonl").exists()
+
+
 def test_a_bad_scenario_is_bad_input_naming_file_and_line(tmp_path, capsys):
     bad = tmp_path / "scenario.yaml"
     bad.write_text("arm: arm.yaml\nfeeding:\n  stand_off_mm: near\n")
