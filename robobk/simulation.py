@@ -83,6 +83,12 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
     config = load_config(supervisor_path)
     params = load_feeding_params(supervisor_path)
     limits = load_safety_limits(supervisor_path)
+    if not sc.feeding.stand_off_mm / 1000.0 > limits.keepout_m:
+        from .errors import DataFileError
+        raise DataFileError(scenario or "models/scenario.yaml", "key feeding.stand_off_mm",
+                            f"a stand-off beyond P12's keep-out sphere ({limits.keepout_m * 1000:g} mm"
+                            f", safety.keepout_m)", f"{sc.feeding.stand_off_mm:g} mm",
+                            hint="the approach would end inside the sphere every bite")
     poses = load_poses(scenario=sc)
     opts = DrakePlantOptions(camera=camera, seed=seed, **({"step_s": step_s} if step_s else {}))
     if plant is None:

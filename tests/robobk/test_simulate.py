@@ -88,6 +88,17 @@ def test_a_negative_count_or_time_is_bad_input(tmp_path, capsys, argv, what):
     assert not (tmp_path / "run" / "log.jsonl").exists()
 
 
+def test_a_stand_off_inside_the_keep_out_sphere_is_refused_before_the_run(tmp_path, capsys):
+    models = tmp_path / "models"
+    shutil.copytree(MODELS, models)
+    sc = models / "scenario.yaml"
+    assert "stand_off_mm: 30.0" in sc.read_text()
+    sc.write_text(sc.read_text().replace("stand_off_mm: 30.0", "stand_off_mm: 15.0"))
+    code, out = simulate(capsys, "--bites", "1", "--scenario", str(sc), "--no-camera",
+                         "--out", str(tmp_path / "run"))
+    assert code == 2 and "feeding.stand_off_mm" in out.err and "keep-out" in out.err
+
+
 def test_a_bad_scenario_is_bad_input_naming_file_and_line(tmp_path, capsys):
     bad = tmp_path / "scenario.yaml"
     bad.write_text("arm: arm.yaml\nfeeding:\n  stand_off_mm: near\n")
