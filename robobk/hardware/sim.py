@@ -16,6 +16,7 @@ Examples
 from __future__ import annotations
 
 import fcntl
+import os
 import shutil
 import subprocess
 import threading
@@ -90,18 +91,26 @@ class SimFirmware:
         the axis is at or beyond it in the direction of its sign.
     elf : path, optional
         Another firmware image (default: ``build/robobk.elf`` of the plain build).
+    nice : int
+        Scheduling niceness of the harness: > 0 for a heavy host (a Drake twin) that must
+        not be starved by the simulator it feeds.
     """
 
     def __init__(self, clock: str = "realtime", speed: float = 1.0, limit_at=None,
-                 firmware_dir: Path = FIRMWARE_DIR, elf=None):
+                 firmware_dir: Path = FIRMWARE_DIR, elf=None, nice: int = 0):
         build = build_firmware("sim", firmware_dir)
         exe = build / "robobk-sim"
         elf = Path(elf) if elf is not None else build / "robobk.elf"
         args = [str(exe), str(elf), "--clock", clock, "--speed", str(speed)]
         for ax, v in (limit_at or {}).items():
             args += ["--limit-at", f"{'XYZ'[ax] if isinstance(ax, int) else ax}={int(v)}"]
+        # With nice > 0 the simulator runs at a lower priority than its host: on a loaded
+        # machine it is then the firmware that slows down (and with it the 250 ms watchdog
+        # in simulated time), not the host whose heartbeat feeds it (a starved host trips
+        # the watchdog, as it would on the real arm).
         self._proc = subprocess.Popen(args, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                      stderr=subprocess.DEVNULL, text=True, bufsize=1)
+                                      stderr=subprocess.DEVNULL, text=True, bufsize=1,
+                                      preexec_fn=(lambda: os.nice(nice)) if nice else None)
         self._lock = threading.Lock()
         first = self._proc.stdout.readline().split()
         if len(first) != 2 or first[0] != "pty":

@@ -95,7 +95,8 @@ class SerialPlant:
         if port == "sim":
             from ..hardware.sim import SimFirmware
 
-            self.sim = SimFirmware(limit_at=dict(enumerate(self.options.sim_limit_at)))
+            # a lower priority than this process: see SimFirmware's ``nice``
+            self.sim = SimFirmware(limit_at=dict(enumerate(self.options.sim_limit_at)), nice=5)
             port = self.sim.port
         self.port = port
         self._t0 = time.monotonic()

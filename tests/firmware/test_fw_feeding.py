@@ -18,13 +18,16 @@ def test_feeding_cycle_on_the_simulated_firmware(capsys, tmp_path):
     rc = main(["run", "--port", "sim", "--bites", "1", "--json", "--log", str(log),
                "--timeout-scale", "3"])
     out = json.loads(capsys.readouterr().out)
-    assert out["trail"] == ["X0", "X1", "X2", "X3", "X4", "X5", "X6", "X7", "X0"], out
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    faults = [(round(r["t"], 2), r["name"], r["data"]) for r in records
+              if r["kind"] == "plant" and not r["name"].startswith("move_")]
+    assert out["trail"] == ["X0", "X1", "X2", "X3", "X4", "X5", "X6", "X7", "X0"], (
+        out["trail"], out["plant"], faults)
     assert rc == 0
     assert out["bites_delivered"] == 1
     assert out["violations"] == []            # the twin's runtime safety checks held
     assert out["rejected"] == 0
     assert out["link"]["reconnects"] == 0
-    records = [json.loads(line) for line in log.read_text().splitlines()]
     assert records[0]["kind"] == "start" and records[-1]["kind"] == "end"
     # the plant that ran was the firmware: its snapshot carries motor steps and homing
     assert records[-1]["plant"]["homed"] == 0x0F

@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, precondition, rule
 
 from robobk.hardware import Alarm, Command, Event, Link, State
-from robobk.hardware.sim import SimFirmware
+from robobk.hardware.sim import F_CPU, SimFirmware
 
 
 class FirmwareMachine(RuleBasedStateMachine):
@@ -109,10 +109,14 @@ class FirmwareMachine(RuleBasedStateMachine):
 
     @rule()
     def go_silent(self):
-        enabled = self.sim.status().enabled
+        start = self.sim.status()
         self.link.stop_heartbeat()
-        time.sleep(0.4)
+        # 400 ms of *simulated* silence (the simulator may run slower than real time)
+        deadline = time.monotonic() + 10
+        while self.sim.status().cycle - start.cycle < 0.4 * F_CPU and time.monotonic() < deadline:
+            time.sleep(0.02)
         self.link.start_heartbeat()
+        enabled = start.enabled
         if enabled:
             assert self.status()["alarm"] != Alarm.NONE
 
