@@ -106,20 +106,6 @@ def test_a_bad_scenario_is_bad_input_naming_file_and_line(tmp_path, capsys):
     assert code == 2 and f"{bad}, line" in out.err and "Traceback" not in out.err
 
 
-def test_a_fast_approach_speed_in_the_scenario_is_still_slowed_near_the_face(tmp_path, capsys):
-    models = tmp_path / "models"
-    shutil.copytree(MODELS, models)
-    sc = models / "scenario.yaml"
-    sc.write_text(sc.read_text().replace("linear_speed_mm_s: 30.0", "linear_speed_mm_s: 90.0")
-                  .replace("linear_accel_mm_s2: 60.0", "linear_accel_mm_s2: 200.0"))
-    assert "linear_speed_mm_s: 90.0" in sc.read_text()
-    code, out = simulate(capsys, "--bites", "1", "--scenario", str(sc), "--no-camera", "--json",
-                         "--out", str(tmp_path / "run"))
-    s = json.loads(out.out)
-    assert code == 0 and s["violations"] == [] and s["bites_delivered"] == 1
-    assert 0 < s["peak_speed_near_face_mps"] <= 0.05
-
-
 def test_an_unsafe_run_fails(tmp_path, capsys):
     # P12's speed limit as data, set below the speed the actions slow the spoon to near the face
     cfg = tmp_path / "supervisor.yaml"

@@ -39,6 +39,28 @@ def test_the_governor_slows_the_spoon_only_near_the_face(meal):
     assert np.allclose(gov.qd[[0, -1]], 0.0)
 
 
+def test_the_straight_approach_and_retract_are_governed_too():
+    # a scenario asking for a fast straight line to the mouth must still be slowed at the face
+    from dataclasses import replace
+    from types import SimpleNamespace
+
+    from robobk.perception import FaceDetection
+    from robobk.plants.ideal import IdealPlant
+    from robobk.supervisor.actions import ApproachMouth, Retract
+
+    sc = default_scenario()
+    fast = replace(sc, feeding=replace(sc.feeding, linear_speed_mm_s=90.0, linear_accel_mm_s2=200.0))
+    m = Meal(bites=1, poses=load_poses(), scenario=fast, params=load_feeding_params())
+    m.face = FaceDetection(320.0, 240.0, (0.0, 0.0), 0.2, tuple(mouth_position()))
+    line = ApproachMouth(m).plan(None)[1]
+    v, d = spoon_speeds(line)
+    assert d.min() < 0.05 and v[d < 0.10].max() <= m.params.near_face_speed_mps * 1.05
+    ctx = SimpleNamespace(plant=IdealPlant(q0=line.end))
+    back = Retract(m).plan(ctx)[0]
+    v, d = spoon_speeds(back)
+    assert v[d < 0.10].max() <= m.params.near_face_speed_mps * 1.05
+
+
 def test_the_governor_leaves_moves_far_from_the_face_alone(meal):
     raw = trapezoid(meal.poses["home"], meal.poses["ready_to_pick"], scale=0.5)
     assert meal.govern(raw) is raw
