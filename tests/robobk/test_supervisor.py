@@ -369,3 +369,36 @@ def test_the_watchdog_stops_the_robot_when_the_loop_goes_quiet(feeding_net):
     assert sup.place == "X8" and not plant.drives_enabled
     fire = [r for r in sup.log.records if r["kind"] == "fire"][-1]
     assert fire["transition"] == "u8_X2_X8" and fire["event"]["source"] == "watchdog"
+
+
+# ---------------------------------------------------------------- the firing rule
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from petri import enabled  # noqa: E402
+
+
+@st.composite
+def small_nets(draw):
+    """Random nets over three places with weights, inhibitors, capacities and self-loops."""
+    names = ["a", "b", "c"]
+    places = [Place(p, capacity=draw(st.one_of(st.none(), st.integers(1, 3)))) for p in names]
+
+    def arcs():
+        chosen = draw(st.lists(st.sampled_from(names), unique=True, max_size=3))
+        return {p: draw(st.integers(1, 2)) for p in chosen}
+
+    ts = [Transition(f"t{k}", draw(st.sampled_from(["x", "y"])), arcs(), arcs(), arcs())
+          for k in range(draw(st.integers(1, 4)))]
+    m = {p.name: draw(st.integers(0, p.capacity or 3)) for p in places}
+    return Net("random", places, ts, initial=m)
+
+
+@settings(max_examples=100, deadline=None)
+@given(small_nets())
+def test_the_supervisor_enables_exactly_what_the_net_library_enables(net):
+    # the supervisor compiles its own firing rule for speed; it must be the library's
+    sup = Supervisor(net, config=SupervisorConfig(strict_bindings=False, check_invariants=False))
+    got = set(sup.enabled_for("x")) | set(sup.enabled_for("y"))
+    assert got == set(enabled(net, net.initial_marking))
