@@ -47,7 +47,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Protocol, runtime_checkable
 
-__all__ = ["Plant", "PlantEvent", "JointState", "CameraFrame", "EVENT_NAMES"]
+__all__ = ["Plant", "PlantEvent", "JointState", "CameraFrame", "EVENT_NAMES", "SimulatedDrives"]
 
 #: The common event vocabulary (``data`` keys in parentheses).
 EVENT_NAMES = {
@@ -191,3 +191,41 @@ class Plant(Protocol):
     def close(self) -> None:
         """Release resources (threads, ports, visualisers)."""
         ...
+
+
+class SimulatedDrives:
+    """The drive and event semantics the simulated plants share (one place for them).
+
+    A subclass keeps ``t``, ``q``, ``qd`` (arrays), ``_move`` (the move in
+    progress or ``None``), ``_drives`` and ``_events``, and implements
+    :meth:`_halt` (end the move in progress at once, reporting ``move_stopped``).
+    """
+
+    def estop(self) -> None:
+        """Halt at once and disable the drives."""
+        self._halt("estop")
+        self._drives = False
+
+    def enable_drives(self) -> None:
+        self._drives = True
+
+    def disable_drives(self) -> None:
+        self._halt("drives disabled")
+        self._drives = False
+
+    @property
+    def drives_enabled(self) -> bool:
+        return self._drives
+
+    def joint_state(self) -> JointState:
+        return JointState(self.t, tuple(self.q), tuple(self.qd), self._move is not None, self._drives)
+
+    def events(self) -> list[PlantEvent]:
+        out, self._events = self._events, []
+        return out
+
+    def _emit(self, name, **data):
+        self._events.append(PlantEvent(name, self.t, data))
+
+    def _halt(self, why):  # pragma: no cover - every subclass defines it
+        raise NotImplementedError

@@ -35,7 +35,7 @@ import numpy as np
 from ..kinematics import default_arm, spoon_pitch, spoon_position
 from ..person import PersonScript, PersonState
 from ..safety import SafetyLimits, SafetyMonitor, Sample, load_safety_limits
-from .base import CameraFrame, JointState, PlantEvent
+from .base import CameraFrame, PlantEvent, SimulatedDrives
 
 __all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
 
@@ -136,7 +136,7 @@ def build_diagram(scenario, options: DrakePlantOptions, meshcat=None):
                 person_xyz=person_xyz, X_BC=X_BC, cam_body=cam_body, viz=viz, info=info)
 
 
-class DrakePlant:
+class DrakePlant(SimulatedDrives):
     """A :class:`~robobk.plants.Plant` simulated with Drake (see the module notes)."""
 
     n_joints = 4
@@ -256,30 +256,8 @@ class DrakePlant:
         if self._move is not None:
             self._stopping = True
 
-    def estop(self) -> None:
-        self._halt("estop")
-        self._drives = False
-
-    def enable_drives(self) -> None:
-        self._drives = True
-
-    def disable_drives(self) -> None:
-        self._halt("drives disabled")
-        self._drives = False
-
-    @property
-    def drives_enabled(self) -> bool:
-        return self._drives
-
-    def joint_state(self) -> JointState:
-        return JointState(self.t, tuple(self.q), tuple(self.qd), self._move is not None, self._drives)
-
     def camera_frame(self):
         return self._frame
-
-    def events(self) -> list[PlantEvent]:
-        out, self._events = self._events, []
-        return out
 
     def snapshot(self) -> dict:
         return {"t": round(self.t, 6), "q": [round(float(x), 6) for x in self.q],
@@ -307,9 +285,6 @@ class DrakePlant:
         return self._spoon.copy()
 
     # ------------------------------------------------------------------ internals
-    def _emit(self, name, **data):
-        self._events.append(PlantEvent(name, self.t, data))
-
     def _halt(self, why):
         if self._move is not None:
             self._emit("move_stopped", move_id=self._move["id"], tag=self._move["tag"], reason=why)

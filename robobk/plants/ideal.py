@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import CameraFrame, JointState, PlantEvent
+from .base import CameraFrame, PlantEvent, SimulatedDrives
 
 __all__ = ["IdealPlant", "truth_frames"]
 
 
-class IdealPlant:
+class IdealPlant(SimulatedDrives):
     """See the module notes."""
 
     n_joints = 4
@@ -79,31 +79,12 @@ class IdealPlant:
 
     def estop(self) -> None:
         self.estops += 1
-        self._halt("estop")
-        self._drives = False
-
-    def enable_drives(self) -> None:
-        self._drives = True
-
-    def disable_drives(self) -> None:
-        self._halt("drives disabled")
-        self._drives = False
-
-    @property
-    def drives_enabled(self) -> bool:
-        return self._drives
-
-    def joint_state(self) -> JointState:
-        return JointState(self.t, tuple(self.q), tuple(self.qd), self._move is not None, self._drives)
+        super().estop()
 
     def camera_frame(self):
         if self.frame_source is None:
             return None
         return self.frame_source(self.t, self.q)
-
-    def events(self) -> list[PlantEvent]:
-        out, self._events = self._events, []
-        return out
 
     def inject(self, name: str, **data) -> None:
         """Raise a plant event as the hardware would (a button, a fault)."""
@@ -115,9 +96,6 @@ class IdealPlant:
 
     def close(self) -> None:
         pass
-
-    def _emit(self, name, **data):
-        self._events.append(PlantEvent(name, self.t, data))
 
     def _halt(self, why):
         if self._move is not None:
