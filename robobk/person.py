@@ -97,6 +97,14 @@ class Behaviour:
     torque_Nm: float = 0.0
     away_m: float = 0.6
 
+    def __post_init__(self):
+        if self.duration_s is not None and not self.duration_s > 0:
+            raise ValueError(f"duration_s must be > 0 (or null: for good), found {self.duration_s}")
+        if not self.away_m >= 0:
+            raise ValueError(f"away_m must be >= 0, found {self.away_m}")
+        if not abs(self.torque_Nm) < float("inf"):
+            raise ValueError(f"torque_Nm must be a finite number, found {self.torque_Nm}")
+
 
 @dataclass(frozen=True)
 class PersonScript:

@@ -35,6 +35,10 @@ def test_the_default_and_every_shipped_script_load():
     ("person:\n  bite_delay_s: -1\n", "line 2", "bite_delay_s"),
     ("person:\n  head_motion: {amplitude_m: [0.1, 0.1]}\n", "line 2", "a list of 3 values"),
     ("person:\n  mood: grumpy\n", "line 2", "unknown key 'mood'"),
+    ("person:\n  behaviours:\n    - do: turn_away\n      when: {at_s: 1.0}\n      duration_s: -2\n",
+     "line 3", "duration_s must be > 0"),
+    ("person:\n  behaviours:\n    - do: leave_view\n      when: {at_s: 1.0}\n      away_m: -0.5\n",
+     "line 3", "away_m must be >= 0"),
 ])
 def test_a_bad_script_names_file_and_line(tmp_path, body, line, what):
     p = tmp_path / "p.yaml"
