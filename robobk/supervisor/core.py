@@ -16,7 +16,9 @@ also calls ``plant.estop()`` directly, whatever the bound action does.
 After every firing the marking is checked against the net's P-invariants; a
 marking off an invariant makes the supervisor force the emergency marking
 (the common output of the emergency transitions), stop the plant and refuse
-every further event.
+every further event.  So does an emergency event the marking does not enable
+anywhere but in the emergency marking itself (a net missing a ``u8`` arc): the
+robot is stopped whatever the net says.
 
 Examples
 --------
@@ -255,7 +257,12 @@ class Supervisor:
             return self._reject(evd, "halted")
         cands = [rec for rec in self._by_label.get(ev.signal, ()) if self._enabled(rec, self.marking)]
         if not cands:
-            return self._reject(evd, "not enabled")
+            rec = self._reject(evd, "not enabled")
+            if (ev.signal == self.config.emergency_label and self.emergency_marking is not None
+                    and self.marking != self.emergency_marking):
+                # an e-stop the net cannot take (a net without u8 here) still stops the robot
+                self._force(reason="emergency not enabled", broken=[])
+            return rec
         if len(cands) > 1:
             rec = self._reject(evd, "ambiguous", candidates=[c[0] for c in cands])
             self.post(self.config.emergency_label, source="supervisor:ambiguous")
@@ -298,6 +305,12 @@ class Supervisor:
         broken = broken_invariants(self.net, self.marking, self.basis)
         if not broken:
             return True
+        self._force(reason="invariant", broken=[{"invariant": list(y), "found": f, "expected": e}
+                                                for y, f, e in broken])
+        return False
+
+    def _force(self, reason: str, broken: list) -> None:
+        """Stop the plant, force the emergency marking and refuse every further event."""
         before = self.marking
         for p in list(self._active):
             self._leave(p)
@@ -307,9 +320,7 @@ class Supervisor:
         if self.emergency_marking is not None:
             self.marking = self.emergency_marking
         self.halted = True
-        rec = self.log.write("forced", self.now(),
-                             broken=[{"invariant": list(y), "found": f, "expected": e}
-                                     for y, f, e in broken],
+        rec = self.log.write("forced", self.now(), reason=reason, broken=broken,
                              marking_before=self.net.marking_dict(before),
                              marking=self.marking_dict(), plant=self.snapshot())
         for fn in self._listeners:
@@ -317,7 +328,6 @@ class Supervisor:
         for i, k in enumerate(self.marking):
             if k:
                 self._enter(self.net.place_names[i])
-        return False
 
     def inject_marking(self, marking) -> bool:
         """Fault injection: overwrite the marking as a memory fault would, then check it.

@@ -17,8 +17,9 @@ One JSON object per line.  Every record carries ``seq`` (record number),
 ``plant``
     A plant event (``name``, ``time``, ``data``).
 ``forced``
-    The marking broke an invariant; the supervisor forced the emergency
-    marking: ``broken``, ``marking`` before and after.
+    The marking broke an invariant (``reason: invariant``) or the net could not
+    take an emergency event (``reason: emergency not enabled``); the supervisor
+    forced the emergency marking: ``reason``, ``broken``, ``marking`` before and after.
 ``end``
     Final marking and counters.
 

@@ -83,6 +83,8 @@ def replay_events(records, net, emergency_label: str | None = None) -> ReplayRes
     for rec in records[1:]:
         kind = rec["kind"]
         if kind == "forced":
+            if rec.get("reason", "invariant") != "invariant":
+                continue            # the replayed supervisor forces it itself on the same event
             try:
                 sup.inject_marking(rec["marking_before"])
             except (KeyError, ValueError, TypeError) as exc:

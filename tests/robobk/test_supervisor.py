@@ -279,6 +279,32 @@ def test_a_marking_off_the_invariant_forces_the_emergency_and_halts(feeding_net)
     assert sup.rejected[-1]["reason"] == "halted" and sup.place == "X8"
 
 
+def test_an_estop_the_net_cannot_take_still_stops_the_robot(tmp_path):
+    # a net that forgot the u8 arc of one place: the e-stop must not be ignored there
+    net = Net("gap", [Place("idle"), Place("moving"), Place("stop")],
+              [Transition("go", "go", ["idle"], ["moving"]),
+               Transition("e_idle", "u8", ["idle"], ["stop"])], initial={"idle": 1})
+    plant = IdealPlant()
+    log = tmp_path / "log.jsonl"
+    sup = Supervisor(net, plant, config=loose(), log=JsonlLog(log))
+    drive(sup, "go")
+    assert sup.place == "moving" and plant.drives_enabled
+    drive(sup, "u8", "go")
+    assert plant.estops == 1 and not plant.drives_enabled
+    assert sup.place == "stop" and sup.halted
+    assert [r["reason"] for r in sup.rejected] == ["not enabled", "halted"]
+    sup.close()
+    forced = [r for r in read_log(log) if r["kind"] == "forced"]
+    assert forced[0]["reason"] == "emergency not enabled"
+    from robobk.supervisor.replay import replay_events
+    res = replay_events(read_log(log), net)
+    assert res.ok, res.describe()
+    drive(sup2 := Supervisor(net, IdealPlant(), config=loose()), "u8")
+    assert sup2.place == "stop" and not sup2.halted          # the modelled e-stop still just fires
+    drive(sup2, "u8")
+    assert not sup2.halted                                   # and a second one in stop is harmless
+
+
 def test_a_sound_marking_passes_the_check(feeding_net):
     sup = Supervisor(feeding_net, config=loose())
     assert sup.inject_marking({"X4": 1}) is True
