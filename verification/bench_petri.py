@@ -152,7 +152,10 @@ def pm4py_run(kind, arg, timeout=300):
 
 def bench_petri(quick: bool = False) -> dict:
     """Measure; returns a JSON-ready dict (rendered by :func:`to_markdown`)."""
+    import os
+
     t0 = time.perf_counter()
+    load0 = os.getloadavg()[0]
     phil_ns = [5, 8, 10, 12] if quick else [5, 8, 10, 12, 14, 16, 18]
     spin_ns = [10, 12] if quick else [10, 12, 14, 16, 18]
     pm_ns = [5, 8] if quick else [5, 8, 10, 12]
@@ -190,7 +193,8 @@ def bench_petri(quick: bool = False) -> dict:
         s = spin("mcc", m, True)
         others.append({"net": m, "ours": o, "spin_bfs": s})
     return {"philosophers": rows, "others": others, "targets": TARGETS,
-            "seconds": time.perf_counter() - t0, "quick": quick}
+            "seconds": time.perf_counter() - t0, "quick": quick,
+            "load_average": [load0, os.getloadavg()[0]]}
 
 
 def _f(x, d=0):
@@ -262,6 +266,13 @@ def to_markdown(res: dict) -> str:
     L.append(f"- Beyond 64 places the bound is 8·(key words)·(1.33…2.67) bytes of hash set per state "
              f"plus the two BFS frontiers (8·words per state of the widest level); at N = {top['n']} "
              f"({top['ours_places']} places): {top['ours_bytes_per_state']:.1f} B/state.")
+    if res.get("load_average"):
+        a, b = res["load_average"]
+        L.append(f"- Machine load (1-minute load average on {__import__('os').cpu_count()} cores) "
+                 f"at the start and end of this run: {a:.1f} and {b:.1f}. The issue's anchor for "
+                 f"SPIN at N = 18 is 175 k (DFS) / 219 k (BFS) states/s; the SPIN figures above show "
+                 f"how much of the machine this run had, and the ratios compare both tools under "
+                 f"the same load.")
     L.append(f"\n_Benchmark time: {res['seconds']:.0f} s{' (quick run)' if res.get('quick') else ''}._")
     return "\n".join(L)
 
