@@ -85,3 +85,10 @@ def test_unbounded_net_fails_with_the_growing_place(tmp_path, capsys):
     rep = json.loads(capsys.readouterr().out)
     assert rep["bounded"] is False and rep["unbounded_places"] == ["count"]
     assert rep["properties"][0]["holds"] is False and rep["properties"][0]["trace"] == ["tick"]
+
+
+def test_verify_model_dispatches_to_the_arm_model_checks(tmp_path, capsys):
+    code = main(["verify", "model", "--out", str(tmp_path), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == (0 if all(c["passed"] for c in out["checks"]) else 1)
+    assert out["checks"] and any(tmp_path.iterdir())
