@@ -163,3 +163,22 @@ def test_reset_alarm_without_an_alarm_keeps_the_homing(ready):
     link = ready
     link.command(Command.RESET_ALARM)
     assert link.command(Command.STATUS)["homed"] == 0x0F
+
+
+def test_move_targets_that_would_overflow_the_planner_are_refused(ready):
+    link = ready
+    st = link.command(Command.STATUS)
+    for far in (2**31 - 1, -(2**31), 2**30):
+        r = link.command(Command.MOVE, far, st["pos1"], st["pos2"], 0, 0, check=False)
+        assert r == {"error": Error.RANGE}, far
+    assert link.command(Command.STATUS)["queue"] == 0
+
+
+def test_reversing_a_joint_unhomes_it(ready):
+    """After DIR_INVERT changes, the counted position would run the wrong way: re-home."""
+    link = ready
+    link.command(Command.SET_CONFIG, Config.DIR_INVERT, 1, 0)   # unchanged: still homed
+    assert link.command(Command.STATUS)["homed"] == 0x0F
+    link.command(Command.SET_CONFIG, Config.DIR_INVERT, 1, 1)
+    assert link.command(Command.STATUS)["homed"] == 0x0D
+    assert link.command(Command.MOVE, 0, 0, 0, 0, 0, check=False)["error"] == Error.NOT_HOMED

@@ -83,3 +83,16 @@ def test_retransmitted_move_runs_once(sim, ready):
     after = sim.status().pos
     assert after[0] - before[0] == 100 and after[3] - before[3] == 100
     assert not [e for e in link.drain_events() if e.kind == Event.MOVE_DONE]
+
+
+def test_an_identical_command_after_another_frame_is_executed_again(ready):
+    """Sequence numbers wrap after 256 frames: the same HOME frame again, after any other
+    frame in between, is a new command and must run (only a back-to-back repeat is a
+    retransmission answered from the cache)."""
+    link = ready
+    home_j4 = bytes([SYNC]) + encode_frame(7, encode_command(Command.HOME, 0x08))
+    link.send_raw(home_j4)
+    assert link.wait_event(Event.HOMED, timeout=3).fields["mask"] == 0x08
+    link.send_raw(bytes([SYNC]) + encode_frame(8, encode_command(Command.PING)))
+    link.send_raw(home_j4)
+    assert link.wait_event(Event.HOMED, timeout=3).fields["mask"] == 0x08

@@ -68,7 +68,11 @@ static uint8_t c_move(const uint8_t *a, uint8_t *o, uint8_t *n) {
     if (e) return e;
     if (homed_mask != 0x0F) return RBK_ERR_NOT_HOMED;
     int32_t t[RBK_AXES];
-    for (uint8_t i = 0; i < RBK_AXES; i++) t[i] = get_i32(a + 4 * i);
+    for (uint8_t i = 0; i < RBK_AXES; i++) {
+        t[i] = get_i32(a + 4 * i);
+        /* the planner's target - position must stay an int32 */
+        if (t[i] > MOVE_TARGET_MAX || t[i] < -MOVE_TARGET_MAX) return RBK_ERR_RANGE;
+    }
     e = motion_move(t, get_u16(a + 16), o);
     if (!e) *n = 1;
     return e;
@@ -109,6 +113,8 @@ static uint8_t c_set_config(const uint8_t *a, uint8_t *, uint8_t *) {
     uint8_t e = config_check(a[0], a[1], v);
     if (e) return e;
     if (homing_active() || motion_busy()) return RBK_ERR_BUSY;
+    /* a reversed motor runs the counted position the wrong way: that joint is unhomed */
+    if (a[0] == RBK_CFG_DIR_INVERT && cfg[a[0]][a[1]] != v) homed_mask &= (uint8_t)~(1 << a[1]);
     cfg[a[0]][a[1]] = v;
     motion_config_changed();
     return 0;

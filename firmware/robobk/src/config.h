@@ -7,6 +7,9 @@
 
 #define FIRMWARE_VERSION 0x0100   /* 1.0 */
 
+/* |MOVE target| limit in steps (RANGE beyond): target - position never overflows. */
+#define MOVE_TARGET_MAX 0x3FFFFFFFL
+
 /* cfg[param][axis]; row 0 unused. */
 extern int32_t cfg[RBK_CFG_COUNT][RBK_AXES];
 

@@ -71,9 +71,14 @@ static void handle(void) {
         rlen = (uint8_t)(rlen + 2);
     }
     send_payload(seq, reply, rlen, !idem);
+    /* any other frame ends the retransmission window of the cached reply: the host sends
+     * one command at a time, so an identical frame after it (seq wrapped after 256 frames)
+     * is a new command, not a retransmission */
     if (!idem) {
         last_seq = seq;
         last_crc = crc;
+    } else {
+        last_seq = -1;
     }
 }
 
