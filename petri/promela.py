@@ -9,7 +9,7 @@ Examples
 --------
 >>> from petri.examples import toggle_net
 >>> print(to_promela(toggle_net()).splitlines()[-3])
-  :: atomic { (p1 >= 1) -> p1 = p1 - 1; p0 = p0 + 1 }  /* finish */
+  :: atomic { (p1 >= 1) -> p0 = p0 + 1; p1 = p1 - 1 }  /* finish */
 """
 
 from __future__ import annotations
