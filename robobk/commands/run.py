@@ -13,6 +13,7 @@ Exit status: 0 the meal ended back in X0, 1 it ended elsewhere (an alarm, a time
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 
@@ -32,7 +33,8 @@ def register(subparsers) -> None:
     p.add_argument("--no-twin", action="store_true", help="no Drake digital twin")
     p.add_argument("--camera", action="store_true", help="render the twin's camera images")
     p.add_argument("--max-time", type=float, default=None, metavar="S",
-                   help="wall-clock limit in seconds (default 90 per bite + 30)")
+                   help="wall-clock limit in seconds (default 90 per bite + 30, times "
+                        "--timeout-scale)")
     p.add_argument("--timeout-scale", type=float, default=1.0, metavar="F",
                    help="multiply every place timeout by F (a slow or loaded host running "
                         "the simulator; default 1)")
@@ -61,7 +63,24 @@ def load_options(path, sim_home_q=None, arm=None):
     from ..plants.serial import SerialPlantOptions
     from ..schema import load_dataclass
 
-    opts = load_dataclass(SerialPlantOptions, path) if path else SerialPlantOptions()
+    if path:
+        from petri.yamlio import load_yaml
+
+        from ..errors import DataFileError
+
+        try:
+            doc = load_yaml(path)
+        except DataFileError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - the YAML layer's NetFileError
+            raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+        opts = load_dataclass(SerialPlantOptions, doc)
+        bad = opts.problem()
+        if bad is not None:
+            keys = ".".join(str(k) for k in bad[0])
+            raise DataFileError(doc.file, f"line {doc.line(bad[0])} ({keys})", bad[1], bad[2])
+    else:
+        opts = SerialPlantOptions()
     if sim_home_q is not None:
         arm = arm or default_arm()
         home_m = angles_to_steps(sim_home_q, arm)
@@ -74,6 +93,14 @@ def load_options(path, sim_home_q=None, arm=None):
                        homing_speed=(2000, 2000, 2000, 0),
                        park_steps=tuple(int(x) for x in home_m))
     return opts
+
+
+def wall_limit(args) -> float:
+    """The run's wall-clock limit: ``--max-time``, or 90 s per bite + 30 s stretched by
+    ``--timeout-scale`` like every place timeout (a slow host slows the whole meal)."""
+    if args.max_time is not None:
+        return args.max_time
+    return (90.0 * args.bites + 30.0) * args.timeout_scale
 
 
 def _scaled_timeouts(net, config, factor):
@@ -111,8 +138,10 @@ def run(args) -> int:
     sc = default_scenario()
     poses = load_poses(scenario=sc)
     config = load_config(None)
-    if args.timeout_scale <= 0:
+    if not (math.isfinite(args.timeout_scale) and args.timeout_scale > 0):
         raise RobobkError(f"--timeout-scale: expected a positive number, found {args.timeout_scale}")
+    if args.max_time is not None and not (math.isfinite(args.max_time) and args.max_time > 0):
+        raise RobobkError(f"--max-time: expected a positive number of seconds, found {args.max_time}")
     if args.timeout_scale != 1.0:
         config = _scaled_timeouts(net, config, args.timeout_scale)
     params = load_feeding_params(None)
@@ -152,7 +181,7 @@ def run(args) -> int:
             state["rest"] = None
             return False
 
-        limit = args.max_time if args.max_time is not None else 90.0 * args.bites + 30.0
+        limit = wall_limit(args)
         wall0 = time.monotonic()
         sup.post("u1", source="user", data={"note": f"robobk run --port {args.port}"})
         finished = sup.run(until, sup.now() + limit)

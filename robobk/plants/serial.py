@@ -43,15 +43,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import PlantFault
+from ..errors import PlantFault, RobobkError
 from ..hardware import (Alarm, Command, CommandRejected, Config, Event, Flag, Link, LinkError,
                         State)
-from ..hardware.protocol_gen import MOVE_QUEUE
+from ..hardware.protocol_gen import CONFIG_RANGE, MOVE_QUEUE
 from ..kinematics import default_arm
 from ..motion import angles_to_steps, steps_to_angles
 from .base import JointState, PlantEvent
 
-__all__ = ["SerialPlant", "SerialPlantOptions"]
+__all__ = ["SerialPlant", "SerialPlantOptions", "MOVE_TARGET_MAX"]
+
+#: the firmware refuses MOVE targets beyond this many steps (RANGE)
+MOVE_TARGET_MAX = 2**30 - 1
 
 
 @dataclass(frozen=True)
@@ -69,6 +72,34 @@ class SerialPlantOptions:
     max_segments: int = 4                   # firmware MOVEs per trajectory (<= MOVE_QUEUE)
     #: switch positions of the simulated arm, in steps from where it powers up
     sim_limit_at: tuple[int, int, int] = (-200, -200, -200)
+
+    def problem(self):
+        """The first value the firmware or the plant cannot use, as ``(key path, expected,
+        found)``, or ``None``.  (Types are checked by the loader; this checks ranges, so a
+        bad file fails before the port is opened, not with a NAK or a traceback mid-run.)"""
+        import math
+
+        t = self.home_timeout_s
+        if not (isinstance(t, (int, float)) and math.isfinite(t) and t > 0):
+            return ("home_timeout_s",), "a positive number of seconds", repr(t)
+        if not 1 <= self.max_segments <= MOVE_QUEUE:
+            return ("max_segments",), f"an integer in 1..{MOVE_QUEUE}", repr(self.max_segments)
+        hp_lo, hp_hi = CONFIG_RANGE[Config.HOME_POSITION]
+        hs_lo, hs_hi = CONFIG_RANGE[Config.HOMING_SPEED]
+        po_lo, po_hi = CONFIG_RANGE[Config.HOMING_PULLOFF]
+        checks = [("home_steps", self.home_steps, range(4), hp_lo, hp_hi, False),
+                  ("homing_speed", self.homing_speed, range(3), hs_lo, hs_hi, True),
+                  ("homing_pulloff", self.homing_pulloff, range(3), po_lo, po_hi, False)]
+        if self.park_steps is not None:
+            checks.append(("park_steps", self.park_steps, range(4), -MOVE_TARGET_MAX,
+                           MOVE_TARGET_MAX, False))
+        for key, vals, axes, lo, hi, zero_ok in checks:
+            for i in axes:
+                v = vals[i]
+                if not (lo <= v <= hi or (zero_ok and v == 0)):
+                    zero = "0 (no switch) or " if zero_ok else ""
+                    return (key, i), f"{zero}an integer in {lo}..{hi} (the firmware's range)", repr(v)
+        return None
 
 
 class SerialPlant:
@@ -90,6 +121,10 @@ class SerialPlant:
                  twin=None):
         self.arm = arm or default_arm()
         self.options = options or SerialPlantOptions()
+        bad = self.options.problem()
+        if bad is not None:
+            key = ".".join(str(k) for k in bad[0])
+            raise RobobkError(f"SerialPlantOptions {key}: expected {bad[1]}, found {bad[2]}")
         self.twin = twin
         self.sim = None
         if port == "sim":
@@ -116,10 +151,16 @@ class SerialPlant:
                 self.sim.close()
             raise
         self.link.add_listener(self._on_fw_event)
-        self._configure()
-        self._poll()
-        if self.options.home_on_start:
-            self.home()
+        try:
+            self._configure()
+            self._poll()
+            if self.options.home_on_start:
+                self.home()
+        except BaseException:
+            # a failed start (homing fault, NAK, Ctrl-C) leaves no drivers on, no simulator
+            # and no heartbeat thread behind: nobody else holds this object to close it
+            self.close()
+            raise
 
     # ------------------------------------------------------------------ setup
     def _configure(self):

@@ -121,3 +121,74 @@ def test_simulated_switches_sit_beyond_the_joint_limits():
         assert opts.home_steps[i] < lower[i]                 # never reached by a valid pose
         assert opts.sim_limit_at[i] == opts.home_steps[i] - 1 - home_m[i]
     assert opts.park_steps == tuple(int(x) for x in home_m)
+
+
+@pytest.mark.parametrize("text, key", [
+    ("park_steps: [99999999999, 0, 0, 0]\n", "park_steps.0"),          # was a traceback
+    ("homing_pulloff: [40, 40, 40, 0]\nhoming_speed: [400, 99999, 400, 0]\n", "homing_speed.1"),
+    ("home_steps: [0, 0, 0, 2000000]\n", "home_steps.3"),
+    ("max_segments: 0\n", "max_segments"),
+    ("max_segments: 9\n", "max_segments"),
+    ("home_timeout_s: .nan\n", "home_timeout_s"),
+    ("home_timeout_s: -1\n", "home_timeout_s"),
+])
+def test_hardware_options_out_of_range_name_the_key(tmp_path, text, key):
+    """Values the firmware would refuse (or the link could not encode) fail at load, with
+    the line and key, before any port is opened."""
+    from robobk.commands.run import load_options
+    from robobk.errors import DataFileError
+
+    bad = tmp_path / "hw.yaml"
+    bad.write_text(text)
+    with pytest.raises(DataFileError) as e:
+        load_options(bad)
+    line = text.count("\n", 0, text.index(key.split(".")[0])) + 1
+    assert f"hw.yaml, line {line} ({key})" in str(e.value)
+
+
+def test_serial_plant_refuses_bad_options_before_opening_the_port():
+    from dataclasses import replace
+
+    from robobk.errors import RobobkError
+    from robobk.plants.serial import SerialPlant, SerialPlantOptions
+
+    with pytest.raises(RobobkError, match="max_segments"):
+        SerialPlant("/dev/nonexistent", options=replace(SerialPlantOptions(), max_segments=0))
+
+
+def test_default_wall_limit_stretches_with_the_timeout_scale():
+    """--timeout-scale stretches the place timeouts for a slow host; the run's own wall
+    limit must stretch with them, or a slow host ends a healthy meal as 'not finished'."""
+    import argparse
+
+    from robobk.commands.run import wall_limit
+
+    a = argparse.Namespace(max_time=None, bites=2, timeout_scale=3.0)
+    assert wall_limit(a) == 3.0 * wall_limit(argparse.Namespace(max_time=None, bites=2,
+                                                                timeout_scale=1.0))
+    assert wall_limit(argparse.Namespace(max_time=7.0, bites=2, timeout_scale=3.0)) == 7.0
+
+
+def test_a_failed_start_leaves_no_simulator_and_no_drivers_on(monkeypatch):
+    """Homing that fails inside the constructor: nobody holds the plant to close it, so the
+    constructor must shut the link (drivers off) and the simulator down itself."""
+    import robobk.hardware.sim as simmod
+    from dataclasses import replace
+
+    from robobk.errors import PlantFault
+    from robobk.plants.serial import SerialPlantOptions
+
+    started = []
+    orig = simmod.SimFirmware.__init__
+
+    def spy(self, *a, **k):
+        orig(self, *a, **k)
+        started.append(self)
+
+    monkeypatch.setattr(simmod.SimFirmware, "__init__", spy)
+    # switches far away and a short time limit: homing cannot finish
+    opts = replace(SerialPlantOptions(), home_timeout_s=0.3, sim_limit_at=(-10**6,) * 3)
+    with pytest.raises(PlantFault, match="homing"):
+        SerialPlant("sim", options=opts)
+    assert len(started) == 1
+    assert started[0]._proc.poll() is not None        # the harness exited
