@@ -37,7 +37,7 @@ from typing import Literal, Optional
 
 import numpy as np
 
-from .schema import load_dataclass
+from .schema import load_data_yaml, load_dataclass
 
 __all__ = ["HeadMotion", "Trigger", "Behaviour", "PersonScript", "load_person", "PersonState",
            "PERSON_FILE", "person_file"]
@@ -135,17 +135,10 @@ def person_file(name_or_path) -> Path:
 
 def load_person(path=None) -> PersonScript:
     """Load a person script (default ``models/person.yaml``); errors name file and line."""
-    from petri.yamlio import load_yaml
-
     from .errors import DataFileError
 
     p = person_file(path) if path is not None else PERSON_FILE
-    try:
-        doc = load_yaml(p)
-    except DataFileError:
-        raise
-    except Exception as exc:  # NetFileError from the YAML layer
-        raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+    doc = load_data_yaml(p)
     try:
         return load_dataclass(PersonScript, doc, ("person",))
     except DataFileError as exc:

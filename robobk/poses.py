@@ -23,11 +23,10 @@ from typing import Literal, Optional
 
 import numpy as np
 
-from petri.yamlio import load_yaml
 
 from .errors import DataFileError, Unreachable
 from .kinematics import Arm, default_arm, inverse
-from .schema import load_dataclass
+from .schema import load_data_yaml, load_dataclass
 from .scenario import Scenario, default_scenario, frame_pose
 
 __all__ = ["PoseSpec", "PosesFile", "load_poses", "load_pose_file", "pose_sequence",
@@ -63,12 +62,7 @@ def load_pose_file(path=None, scenario: Scenario | None = None):
     """The typed pose file and its :class:`YamlDoc` (for line numbers)."""
     sc = scenario or default_scenario()
     path = Path(path) if path is not None else sc.path("poses")
-    try:
-        doc = load_yaml(path)
-    except DataFileError:
-        raise
-    except Exception as exc:
-        raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+    doc = load_data_yaml(path)
     spec = load_dataclass(PosesFile, doc)
     missing = [n for n in REQUIRED_POSES if n not in spec.poses]
     if missing:

@@ -31,7 +31,7 @@ import numpy as np
 
 from .errors import DataFileError
 from .kinematics.arm import MODELS_DIR
-from .schema import load_dataclass
+from .schema import load_data_yaml, load_dataclass
 
 __all__ = [
     "Scenario", "Frames", "Feeding", "Checks", "SCENARIO_FILE",
@@ -113,15 +113,9 @@ def load_scenario(path=None) -> Scenario:
     DataFileError
         Naming the file, the line, what was expected and what was found.
     """
-    from petri.yamlio import load_yaml
 
     path = Path(path) if path is not None else SCENARIO_FILE
-    try:
-        doc = load_yaml(path)
-    except DataFileError:
-        raise
-    except Exception as exc:
-        raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+    doc = load_data_yaml(path)
     if isinstance(doc.data, dict) and "base_dir" in doc.data:
         raise DataFileError(str(path), doc.where(("base_dir",)), "no key base_dir",
                             "base_dir (it is set by the loader)")

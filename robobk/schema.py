@@ -29,11 +29,26 @@ import types
 import typing
 from typing import Any, Literal, Union, get_args, get_origin, get_type_hints
 
+from petri.errors import NetFileError
 from petri.yamlio import YamlDoc, load_yaml, type_name
 
 from .errors import DataFileError
 
-__all__ = ["load_dataclass", "from_data", "to_data"]
+__all__ = ["load_dataclass", "load_data_yaml", "from_data", "to_data"]
+
+
+def load_data_yaml(path) -> YamlDoc:
+    """Read a robot data file as a :class:`YamlDoc`.
+
+    A missing file or one that is not YAML raises :class:`DataFileError`
+    (file, line, expected, found), like every later check of its content.
+    """
+    try:
+        return load_yaml(path)
+    except NetFileError as exc:
+        if isinstance(exc, DataFileError):
+            raise
+        raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
 
 
 def load_dataclass(cls, source, key_path: tuple = ()):
@@ -57,12 +72,7 @@ def load_dataclass(cls, source, key_path: tuple = ()):
     elif isinstance(source, (dict, list)) or source is None:
         doc = YamlDoc(source, None)
     else:
-        try:
-            doc = load_yaml(source)
-        except DataFileError:
-            raise
-        except Exception as exc:  # NetFileError from the YAML layer
-            raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+        doc = load_data_yaml(source)
     data = doc.data
     for k in key_path:
         if not isinstance(data, dict) or k not in data:

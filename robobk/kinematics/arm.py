@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import DataFileError
-from ..schema import load_dataclass
+from ..schema import load_data_yaml, load_dataclass
 
 __all__ = ["Arm", "ArmFile", "load_arm", "default_arm", "MODELS_DIR", "ARM_FILE"]
 
@@ -218,15 +218,9 @@ def load_arm(path=None) -> Arm:
     DataFileError
         When the file is missing, malformed or inconsistent.
     """
-    from petri.yamlio import load_yaml
 
     path = Path(path) if path is not None else ARM_FILE
-    try:
-        doc = load_yaml(path)
-    except DataFileError:
-        raise
-    except Exception as exc:  # NetFileError of the YAML layer
-        raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+    doc = load_data_yaml(path)
     spec = load_dataclass(ArmFile, doc)
     return Arm(spec, str(path), doc)
 
