@@ -25,7 +25,7 @@ from pathlib import Path
 
 from .errors import SimulatorError
 
-__all__ = ["SimFirmware", "SimStatus", "FIRMWARE_DIR", "build_firmware", "F_CPU"]
+__all__ = ["SimFirmware", "SimStatus", "FIRMWARE_DIR", "build_firmware", "run_make", "F_CPU"]
 
 FIRMWARE_DIR = Path(__file__).resolve().parents[2] / "firmware"
 F_CPU = 16_000_000
@@ -44,20 +44,28 @@ def build_firmware(target: str = "sim", firmware_dir: Path = FIRMWARE_DIR) -> Pa
         if shutil.which(tool) is None:
             raise SimulatorError(f"expected {tool} on PATH, found none "
                                  f"(Debian: apt-get install {pkg}; see scripts/system-packages.txt)")
-    (firmware_dir / "build").mkdir(exist_ok=True)
-    # one make at a time, across threads and processes (pytest-xdist workers share build/)
-    with _build_lock, open(firmware_dir / "build" / ".make.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            r = subprocess.run(["make", "-s", "-C", str(firmware_dir), target],
-                               capture_output=True, text=True)
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+    r = run_make(target, firmware_dir)
     if r.returncode != 0:
         raise SimulatorError(f"make -C {firmware_dir} {target} failed:\n{r.stdout}{r.stderr}"
                              "\n(Debian packages: gcc-avr avr-libc simavr libsimavr-dev "
                              "libelf-dev pkg-config)")
     return firmware_dir / "build"
+
+
+def run_make(target: str, firmware_dir: Path = FIRMWARE_DIR) -> subprocess.CompletedProcess:
+    """``make -s -C firmware TARGET`` holding the build lock; the completed process.
+
+    One make at a time, across threads and processes: pytest-xdist workers share
+    ``build/``, and two makes writing the same objects corrupt each other's build.
+    """
+    (firmware_dir / "build").mkdir(exist_ok=True)
+    with _build_lock, open(firmware_dir / "build" / ".make.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            return subprocess.run(["make", "-s", "-C", str(firmware_dir), target],
+                                  capture_output=True, text=True)
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
 
 
 @dataclass(frozen=True)

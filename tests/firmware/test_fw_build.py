@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 import subprocess
 
-from robobk.hardware.sim import FIRMWARE_DIR, build_firmware
+from robobk.hardware.sim import FIRMWARE_DIR, build_firmware, run_make
 
 FLASH = 32 * 1024 - 512      # minus the Optiboot bootloader
 RAM = 2048
@@ -31,8 +31,7 @@ def test_sketch_opens_in_the_arduino_ide():
 
 
 def test_host_unit_tests_pass_under_sanitizers():
-    r = subprocess.run(["make", "-s", "-C", str(FIRMWARE_DIR), "host-test"],
-                       capture_output=True, text=True)
+    r = run_make("host-test")    # under the build lock: other workers build the AVR image
     assert r.returncode == 0, r.stdout + r.stderr
     assert "Status: SUCCESS" in r.stdout
     m = re.search(r"test cases:\s+(\d+)\s+\|\s+(\d+) passed", r.stdout)
@@ -52,9 +51,9 @@ def test_the_arduino_core_build_runs_the_same_firmware():
             assert link.command(Command.PING)["tick_hz"] == 25000
             link.command(Command.ENABLE)
             link.command(Command.HOME, 0x0F)
-            link.wait_event(Event.HOMED, timeout=5)
+            link.wait_event(Event.HOMED, timeout=20)
             before = sim.status().pos
             link.command(Command.MOVE, 300, 200, 100, 50, 0)
-            link.wait_event(Event.MOVE_DONE, timeout=5)
+            link.wait_event(Event.MOVE_DONE, timeout=20)
             after = sim.status().pos
     assert [a - b for a, b in zip(after, before)] == [300 - 40, 200 - 40, 100 - 40, 50]

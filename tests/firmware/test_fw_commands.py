@@ -71,7 +71,7 @@ def test_home_move_stop(sim, ready):
     r = link.command(Command.MOVE, st["pos0"] + 2000, st["pos1"], st["pos2"], 0, 0)
     assert "id" in r
     link.command(Command.STOP)   # decelerates: ends short of the target, at rest
-    ev = link.wait_event(Event.MOVE_DONE, timeout=2.0)
+    ev = link.wait_event(Event.MOVE_DONE, timeout=10)
     assert ev.fields["id"] == r["id"]
     end = wait_idle(link)
     assert st["pos0"] < end["pos0"] < st["pos0"] + 2000
@@ -82,7 +82,7 @@ def test_home_move_stop(sim, ready):
 def test_estop_command_latches_alarm_until_reset(sim, ready):
     link = ready
     link.command(Command.ESTOP)
-    ev = link.wait_event(Event.ESTOP, timeout=1.0)
+    ev = link.wait_event(Event.ESTOP, timeout=10)
     assert ev.fields["source"] == Alarm.ESTOP_CMD
     assert not sim.status().enabled
     st = link.command(Command.STATUS)

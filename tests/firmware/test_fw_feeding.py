@@ -17,7 +17,9 @@ def test_feeding_cycle_on_the_simulated_firmware(capsys, tmp_path):
     # net's wall-clock place timeouts (X4: 20 s for a face search) are stretched
     rc = main(["run", "--port", "sim", "--bites", "1", "--json", "--log", str(log),
                "--timeout-scale", "3"])
-    out = json.loads(capsys.readouterr().out)
+    cap = capsys.readouterr()
+    assert cap.out, (rc, cap.err)             # rc 2: the run could not start; say why
+    out = json.loads(cap.out)
     records = [json.loads(line) for line in log.read_text().splitlines()]
     faults = [(round(r["t"], 2), r["name"], r["data"]) for r in records
               if r["kind"] == "plant" and not r["name"].startswith("move_")]
@@ -38,7 +40,9 @@ def test_the_twin_person_presses_the_firmware_abort_pin(capsys, tmp_path):
     log = tmp_path / "run.jsonl"
     rc = main(["run", "--port", "sim", "--bites", "1", "--person", "estop", "--json",
                "--log", str(log), "--timeout-scale", "3"])
-    out = json.loads(capsys.readouterr().out)
+    cap = capsys.readouterr()
+    assert cap.out, (rc, cap.err)
+    out = json.loads(cap.out)
     assert rc == 1                                   # the meal did not end in X0
     assert out["trail"][-2:] == ["X5", "X8"], out
     assert out["plant"]["alarm"] == "ESTOP_PIN" and out["plant"]["drives"] is False

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from fil_helpers import LIMIT_AT, configure_fast, wait_idle
+from fil_helpers import LIMIT_AT, configure_fast, sim_wait, wait_idle
 
 from robobk.hardware import Alarm, Command, Config, Error, Event, State
 
@@ -13,7 +13,7 @@ def test_homing_sets_position_at_the_switch(sim, link):
     link.command(Command.SET_CONFIG, Config.HOME_POSITION, 1, 500)
     link.command(Command.ENABLE)
     link.command(Command.HOME, 0x0F)
-    assert link.wait_event(Event.HOMED, timeout=3).fields["mask"] == 0x0F
+    assert link.wait_event(Event.HOMED, timeout=10).fields["mask"] == 0x0F
     st = wait_idle(link)
     phys = sim.status().pos
     assert st["homed"] == 0x0F and st["state"] == State.IDLE
@@ -33,7 +33,7 @@ def test_homing_fails_when_the_switch_never_closes(sim, link):
     link.command(Command.SET_CONFIG, Config.MAX_TRAVEL, 1, 100)
     link.command(Command.ENABLE)
     link.command(Command.HOME, 0x02)
-    ev = link.wait_event(Event.FAULT, timeout=3)
+    ev = link.wait_event(Event.FAULT, timeout=10)
     assert ev.fields["code"] == Alarm.HOMING_FAILED
     st = link.command(Command.STATUS)
     assert st["alarm"] == Alarm.HOMING_FAILED and st["homed"] == 0
@@ -55,7 +55,7 @@ def test_move_arrives_with_exact_step_counts(sim, ready, target):
     before_fw = link.command(Command.STATUS)
     before = sim.status()
     link.command(Command.MOVE, *target, 0)
-    done = link.wait_event(Event.MOVE_DONE, timeout=3)
+    done = link.wait_event(Event.MOVE_DONE, timeout=10)
     after = sim.status()
     start = [before_fw[f"pos{i}"] for i in range(4)]
     for ax in range(4):
@@ -70,7 +70,7 @@ def test_queued_moves_run_in_order(sim, ready):
     link = ready
     p0 = sim.status().pos
     ids = [link.command(Command.MOVE, x, 40, 40, x, 0)["id"] for x in (100, 30, 200)]
-    seen = [link.wait_event(Event.MOVE_DONE, timeout=3).fields for _ in ids]
+    seen = [link.wait_event(Event.MOVE_DONE, timeout=10).fields for _ in ids]
     assert [s["id"] for s in seen] == ids
     assert [s["pos0"] for s in seen] == [100, 30, 200]
     p1 = sim.status()
@@ -81,15 +81,12 @@ def test_queued_moves_run_in_order(sim, ready):
 def test_limit_switch_during_a_move_halts_and_latches(sim, ready):
     link = ready
     link.command(Command.MOVE, 10, 3000, 10, 0, 0)
-    import time
-
-    time.sleep(0.1)
+    sim_wait(sim, 0.1)            # simulated time: the move is under way, far from its end
     sim.force_limit("Z", True)
-    ev = link.wait_event(Event.LIMIT_HIT, timeout=2)
+    ev = link.wait_event(Event.LIMIT_HIT, timeout=10)
     assert ev.fields["mask"] & 0b100
     s1 = sim.status()
-    time.sleep(0.05)
-    s2 = sim.status()
+    s2 = sim_wait(sim, 0.05)
     assert s2.steps == s1.steps
     assert s2.enabled   # a limit stop keeps the holding torque
     st = link.command(Command.STATUS)

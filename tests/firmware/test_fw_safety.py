@@ -8,23 +8,26 @@ from robobk.hardware import Alarm, Command, Error, Event, Link, State
 from robobk.hardware.protocol_gen import WATCHDOG_MS
 from robobk.hardware.sim import F_CPU
 
+from fil_helpers import sim_wait
+
 US = F_CPU // 1_000_000   # cycles per microsecond
 
 
 def _moving(sim, link, steps=3000):
     link.command(Command.MOVE, steps, steps, steps, steps, 0)
     t0 = sim.status().steps
-    for _ in range(100):
-        time.sleep(0.01)
+    deadline = time.monotonic() + 20.0      # generous: the simulator may be starved
+    while time.monotonic() < deadline:
+        time.sleep(0.005)
         if sim.status().steps[0] > t0[0] + 20:
             return
     raise AssertionError("the move did not start")
 
 
 def _stopped(sim, wait=0.05):
+    """No pulse over ``wait`` s of *simulated* time (a wall-clock sleep may cover none)."""
     a = sim.status()
-    time.sleep(wait)
-    b = sim.status()
+    b = sim_wait(sim, wait)
     assert b.steps == a.steps, "steps continued"
     return b
 
@@ -33,7 +36,7 @@ def test_abort_pin_stops_pulses_and_disables_drivers(sim, ready):
     link = ready
     _moving(sim, link)
     cycle = sim.press_abort(True)
-    ev = link.wait_event(Event.ESTOP, timeout=1)
+    ev = link.wait_event(Event.ESTOP, timeout=10)
     assert ev.fields["source"] == Alarm.ESTOP_PIN
     s = _stopped(sim)
     assert not s.enabled
@@ -55,14 +58,14 @@ def test_estop_command_stops_pulses_within_2ms(sim, ready):
     assert not s.enabled
     # rx_last: the cycle the last byte of the last frame (our ESTOP) reached the MCU
     assert s.last_step - int(s.raw["rx_last"]) <= 2000 * US
-    assert link.wait_event(Event.ESTOP, timeout=1).fields["source"] == Alarm.ESTOP_CMD
+    assert link.wait_event(Event.ESTOP, timeout=10).fields["source"] == Alarm.ESTOP_CMD
 
 
 def test_watchdog_fires_when_the_host_goes_silent(sim, ready):
     link = ready
     _moving(sim, link, steps=8000)
     link.stop_heartbeat()
-    ev = link.wait_event(Event.WATCHDOG, timeout=3)
+    ev = link.wait_event(Event.WATCHDOG, timeout=10)
     assert ev.kind == Event.WATCHDOG
     s = _stopped(sim)
     assert not s.enabled
@@ -75,7 +78,7 @@ def test_watchdog_fires_when_the_host_goes_silent(sim, ready):
 
 def test_heartbeat_keeps_the_watchdog_fed(sim, ready):
     link = ready
-    time.sleep(1.0)   # four watchdog periods with only heartbeats on the wire
+    sim_wait(sim, 1.0)   # four watchdog periods (simulated) with only heartbeats on the wire
     assert sim.status().enabled
     st = link.command(Command.STATUS)
     assert st["alarm"] == Alarm.NONE and st["homed"] == 0x0F
@@ -83,7 +86,7 @@ def test_heartbeat_keeps_the_watchdog_fed(sim, ready):
 
 
 def test_idle_disabled_firmware_has_no_watchdog_alarm(sim):
-    time.sleep(0.4)   # nobody connected, drivers off: nothing to stop, no alarm
+    sim_wait(sim, 0.4)   # nobody connected, drivers off: nothing to stop, no alarm
     with Link(sim.port) as link:
         assert link.command(Command.STATUS)["alarm"] == Alarm.NONE
 
@@ -93,10 +96,10 @@ def test_reset_leaves_position_unknown_until_homed(sim, ready):
 
     link = ready
     link.command(Command.MOVE, 200, 200, 200, 200, 0)
-    link.wait_event(Event.MOVE_DONE, timeout=3)
+    link.wait_event(Event.MOVE_DONE, timeout=10)
     assert link.command(Command.STATUS)["homed"] == 0x0F
     sim.reset()
-    boot = link.wait_event(Event.BOOT, timeout=2)
+    boot = link.wait_event(Event.BOOT, timeout=10)
     assert boot.kind == Event.BOOT
     st = link.command(Command.STATUS)
     assert st["homed"] == 0 and st["state"] == State.DISABLED
@@ -111,8 +114,8 @@ def test_reset_leaves_position_unknown_until_homed(sim, ready):
 def test_abort_press_is_reported_even_during_another_alarm(sim, ready):
     link = ready
     link.command(Command.ESTOP)
-    assert link.wait_event(Event.ESTOP, timeout=1).fields["source"] == Alarm.ESTOP_CMD
+    assert link.wait_event(Event.ESTOP, timeout=10).fields["source"] == Alarm.ESTOP_CMD
     sim.press_abort(True)
-    assert link.wait_event(Event.ESTOP, timeout=1).fields["source"] == Alarm.ESTOP_PIN
+    assert link.wait_event(Event.ESTOP, timeout=10).fields["source"] == Alarm.ESTOP_PIN
     assert link.command(Command.STATUS)["alarm"] == Alarm.ESTOP_CMD   # the first cause stays
     sim.press_abort(False)

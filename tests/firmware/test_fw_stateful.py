@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import time
 
-from fil_helpers import LIMIT_AT, configure_fast
+from fil_helpers import LIMIT_AT, configure_fast, sim_wait
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, precondition, rule
@@ -40,7 +40,7 @@ class FirmwareMachine(RuleBasedStateMachine):
     def status(self):
         return self.link.command(Command.STATUS)
 
-    def settle(self, timeout=3.0):
+    def settle(self, timeout=20.0):
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             s = self.status()
@@ -64,7 +64,7 @@ class FirmwareMachine(RuleBasedStateMachine):
             return
         self.link.drain_events()
         self.link.command(Command.HOME, 0x0F)
-        self.link.wait_event(Event.HOMED, timeout=5)
+        self.link.wait_event(Event.HOMED, timeout=20)
         fw = self.settle()
         phys = self.sim.status().pos
         self.offset = [fw[f"pos{i}"] - phys[i] for i in range(4)]
@@ -94,7 +94,7 @@ class FirmwareMachine(RuleBasedStateMachine):
         self.sim.press_abort(pressed)
         self.abort = pressed
         if pressed:
-            time.sleep(0.01)
+            sim_wait(self.sim, 0.001)   # a few step ticks of simulated time
             assert not self.sim.status().enabled
 
     @rule()
@@ -132,8 +132,7 @@ class FirmwareMachine(RuleBasedStateMachine):
         if s["homed"] != 0x0F:
             self.offset = None
         if s["alarm"] != Alarm.NONE or not sim.enabled:
-            time.sleep(0.03)
-            assert self.sim.status().steps == sim.steps
+            assert sim_wait(self.sim, 0.03).steps == sim.steps
 
 
 FirmwareMachine.TestCase.settings = settings(

@@ -10,7 +10,7 @@ from robobk.plants import Plant
 from robobk.plants.serial import SerialPlant
 
 
-def _until(plant, names, timeout=5.0):
+def _until(plant, names, timeout=20.0):
     seen = []
     t0 = plant.now()
     while plant.now() - t0 < timeout:
@@ -77,12 +77,12 @@ def test_estop_then_enable_rehomes(plant):
 def test_abort_pin_is_estop_pressed(plant):
     plant.sim.press_abort(True)
     try:
-        ev = _until(plant, {"estop_pressed"}, timeout=2)
+        ev = _until(plant, {"estop_pressed"}, timeout=10)
         assert "estop_pressed" in [e.name for e in ev]
         assert not plant.drives_enabled
     finally:
         plant.sim.press_abort(False)
-    ev = _until(plant, {"estop_released"}, timeout=2)     # seen in STATUS: the net's u9
+    ev = _until(plant, {"estop_released"}, timeout=10)     # seen in STATUS: the net's u9
     assert [e.data for e in ev if e.name == "estop_released"] == [{"source": "pin"}]
     plant.enable_drives()
     assert plant.drives_enabled
