@@ -20,6 +20,17 @@ supervisor:
   timeouts:
     X6: {seconds: 30.0, signal: u6}     # the person did not take the bite: retract anyway
     X10: {seconds: 60.0, signal: u10}   # nobody came back: stop the meal
+    # Motion places: a move the plant rejected or that never ends (a stall the plant does not
+    # report, a lost reply) would leave the place waiting for ever.  Each bound is several
+    # times what the place takes in a simulated meal at speed_scale 0.5 (X2 1.5 s, X3 3 s per
+    # scoop with up to 2 retries, X5 7.4 s, X7 3.2 s); a slower speed_scale needs longer bounds.
+    # X2/X3/X5 pause (u10 -> X9: motion held, drives on, a person confirms; the same place a
+    # pause request leads to).  X7 has no pause arc: its u10 means "meal over -> X0", which would
+    # park, i.e. start another move after one that did not finish; so X7 stops (u8 -> X8).
+    X2: {seconds: 10.0, signal: u10}
+    X3: {seconds: 30.0, signal: u10}
+    X5: {seconds: 30.0, signal: u10}
+    X7: {seconds: 20.0, signal: u8}
 
 feeding:
   ibvs_gain_rad_per_px: 0.0005 # the seed used 0.001 per px; with f = 1411 px that overshoots
