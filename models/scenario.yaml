@@ -13,7 +13,8 @@ frames:
   tool: robobk::Link_tool
 
 feeding:
-  stand_off_mm: 30.0          # spoon centre this far in front of the mouth point when feeding
+  stand_off_mm: 50.0          # spoon bowl centre this far in front of the mouth point when feeding;
+                              # its tip leads by 20 mm (P12 judges the whole bowl, keep-out 20 mm)
   approach_mm: 80.0           # straight-line approach from this far out, spoon level
   approach_direction: [-1.0, 0.0, 0.0]   # from the mouth towards the waiting spoon (world)
   pitch_deg: 0.0              # spoon level on the approach

@@ -11,7 +11,9 @@ P11
 P12
     Within ``near_face_m`` of the mouth the spoon moves no faster than
     ``max_speed_near_face_mps``, and it never comes within ``keepout_m`` of
-    the mouth point.
+    the mouth point.  "The spoon" is its whole bowl: the plant passes the
+    bowl's point nearest the mouth (``Sample.bowl_W``, from the simulated
+    geometry) and that point's speed; the faster of it and the centre counts.
 P13
     Joint limits are never exceeded, and the torque each commanded
     trajectory requires (dynamics, gravity, payload; not external pushes,
@@ -96,6 +98,8 @@ class Sample:
     pitch: float
     mouth_W: np.ndarray
     torque: np.ndarray
+    bowl_W: np.ndarray | None = None     # the spoon bowl's point nearest the mouth (None: spoon_W)
+    bowl_speed: float | None = None      # that material point's speed (None: spoon_speed)
 
 
 @dataclass(frozen=True)
@@ -121,7 +125,8 @@ class SafetyMonitor:
     place: str | None = None
     violations: list[Violation] = field(default_factory=list)
     counts: dict[str, int] = field(default_factory=dict)
-    min_mouth_distance_m: float = math.inf
+    min_mouth_distance_m: float = math.inf      # of the bowl's nearest point
+    min_centre_distance_m: float = math.inf     # of the bowl's centre (the DH spoon point)
     peak_speed_near_face_mps: float = 0.0
     peak_torque_ratio: float = 0.0
     _place_since: float | None = None
@@ -150,19 +155,27 @@ class SafetyMonitor:
         if self.place in L.level_places and not abs(s.pitch) <= math.radians(L.pitch_tol_deg):
             out.append(self._v("P11", s, f"spoon pitch {math.degrees(s.pitch):.1f} deg in {self.place}"
                                          f" (limit ±{L.pitch_tol_deg} deg)"))
-        d = float(np.linalg.norm(s.spoon_W - s.mouth_W))
+        # P12 judges the whole spoon: the bowl's point nearest the mouth, not only its centre
+        dc = float(np.linalg.norm(s.spoon_W - s.mouth_W))
+        d = dc if s.bowl_W is None else float(np.linalg.norm(np.asarray(s.bowl_W) - s.mouth_W))
+        # the faster of the centre and the nearest point (NaN propagates: max() would drop it)
+        speed = s.spoon_speed if s.bowl_speed is None or s.bowl_speed < s.spoon_speed \
+            else s.bowl_speed
         if math.isfinite(d):
             self.min_mouth_distance_m = min(self.min_mouth_distance_m, d)
+        if math.isfinite(dc):
+            self.min_centre_distance_m = min(self.min_centre_distance_m, dc)
         # every comparison fails closed: a NaN distance, speed or angle is a breach
         if not d >= L.near_face_m:
-            if math.isfinite(s.spoon_speed):
-                self.peak_speed_near_face_mps = max(self.peak_speed_near_face_mps, s.spoon_speed)
-            if not s.spoon_speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
-                out.append(self._v("P12", s, f"spoon at {s.spoon_speed:.3f} m/s, {d:.3f} m from the "
+            if math.isfinite(speed):
+                self.peak_speed_near_face_mps = max(self.peak_speed_near_face_mps, speed)
+            if not speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
+                out.append(self._v("P12", s, f"spoon at {speed:.3f} m/s, {d:.3f} m from the "
                                              f"mouth (limit {L.max_speed_near_face_mps} m/s within "
                                              f"{L.near_face_m} m)"))
         if not d >= L.keepout_m:
-            out.append(self._v("P12", s, f"spoon {d:.4f} m from the mouth point (keep-out {L.keepout_m} m)"))
+            out.append(self._v("P12", s, f"spoon bowl {d:.4f} m from the mouth point (centre "
+                                         f"{dc:.4f} m; keep-out {L.keepout_m} m)"))
         outside = ~((s.q >= self.lower - 1e-9) & (s.q <= self.upper + 1e-9))
         if outside.any():
             j = int(np.argmax(outside))
@@ -198,6 +211,8 @@ class SafetyMonitor:
             "violation_counts": dict(self.counts),
             "min_mouth_distance_m": None if math.isinf(self.min_mouth_distance_m)
             else round(self.min_mouth_distance_m, 5),
+            "min_spoon_centre_distance_m": None if math.isinf(self.min_centre_distance_m)
+            else round(self.min_centre_distance_m, 5),
             "peak_speed_near_face_mps": round(self.peak_speed_near_face_mps, 5),
             "peak_torque_ratio": round(self.peak_torque_ratio, 4),
         }

@@ -83,19 +83,25 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
     config = load_config(supervisor_path)
     params = load_feeding_params(supervisor_path)
     limits = load_safety_limits(supervisor_path)
-    if not sc.feeding.stand_off_mm / 1000.0 > limits.keepout_m:
-        from .errors import DataFileError
-        raise DataFileError(scenario or "models/scenario.yaml", "key feeding.stand_off_mm",
-                            f"a stand-off beyond P12's keep-out sphere ({limits.keepout_m * 1000:g} mm"
-                            f", safety.keepout_m)", f"{sc.feeding.stand_off_mm:g} mm",
-                            hint="the approach would end inside the sphere every bite")
     poses = load_poses(scenario=sc)
     opts = DrakePlantOptions(camera=camera, seed=seed, **({"step_s": step_s} if step_s else {}))
     if plant is None:
         plant = DrakePlant(sc, script, opts, meshcat=meshcat, q0=poses["home"], limits=limits)
     else:
         plant.reset(poses["home"], script, camera=camera, limits=limits)
-    meal = Meal(bites=bites, poses=poses, scenario=sc, params=params, arm=plant.arm)
+    # P12 judges the whole bowl: its far edge must stay out of the sphere at the stand-off
+    reach = plant.bowl_reach_m
+    if not sc.feeding.stand_off_mm / 1000.0 - reach > limits.keepout_m:
+        from .errors import DataFileError
+        raise DataFileError(scenario or "models/scenario.yaml", "key feeding.stand_off_mm",
+                            f"a stand-off beyond P12's keep-out sphere ({limits.keepout_m * 1000:g} mm"
+                            f", safety.keepout_m) plus the spoon bowl's reach from its centre "
+                            f"({reach * 1000:.1f} mm, models/robobk.urdf): more than "
+                            f"{(limits.keepout_m + reach) * 1000:.1f} mm",
+                            f"{sc.feeding.stand_off_mm:g} mm",
+                            hint="the approach would end with the bowl inside the sphere every bite")
+    meal = Meal(bites=bites, poses=poses, scenario=sc, params=params, arm=plant.arm,
+                spoon_reach_m=reach)
     log = JsonlLog(log_path) if log_path is not None else MemoryLog()
     meta = {"runner": "robobk simulate", "bites": bites, "scenario": str(sc.path("scene").parent / "scenario.yaml")
             if scenario is None else str(scenario),
@@ -171,6 +177,7 @@ def _summary(sup, plant, meal, timeline, wall, finished) -> dict:
         "wall_time_s": round(wall, 4),
         "real_time_factor": round(sup.now() / wall, 2) if wall > 0 else None,
         "min_mouth_distance_m": mon["min_mouth_distance_m"],
+        "min_spoon_centre_distance_m": mon["min_spoon_centre_distance_m"],
         "peak_speed_near_face_mps": mon["peak_speed_near_face_mps"],
         "peak_torque_ratio": mon["peak_torque_ratio"],
         "final_place": sup.place,

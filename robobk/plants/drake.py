@@ -16,9 +16,11 @@ Drive model
     Unpowered drives hold by the drive train's friction (assumed).
 Checks at every step
     Joint limits (``limit`` event, the move stops), collisions between
-    unfiltered geometries (SceneGraph ``HasCollisions``; the food is visual
-    only, so the spoon may dip into it), and the runtime safety properties
-    P10–P13 (:mod:`robobk.safety`), told the supervisor's place through
+    unfiltered geometries (SceneGraph ``HasCollisions``, every contact, even
+    faces that only touch; the food is visual only, so the spoon may dip into
+    it), and the runtime safety properties P10–P13 (:mod:`robobk.safety`; P12
+    on the spoon bowl's point nearest the mouth, from its collision box), told
+    the supervisor's place through
     :meth:`DrakePlant.observe_place`; the first breach of each raises
     ``safety_violation`` (which the supervisor maps to u8).
 Time
@@ -170,6 +172,7 @@ class DrakePlant(SimulatedDrives):
         self._mouth_W0 = frames[self.scenario.frames.mouth][:3, 3]
         self.bowl_W = frames[self.scenario.frames.bowl][:3, 3]
         self._limits = limits or load_safety_limits()
+        self._bowl_boxes = self._spoon_bowl_boxes()
         if meshcat is not None:
             # look at the arm, the bowl and the person from the side
             meshcat.SetCameraPose(np.array([0.35, -0.95, 0.55]), np.array([0.15, 0.0, 0.18]))
@@ -209,6 +212,9 @@ class DrakePlant(SimulatedDrives):
         self.portions = self.options.portions
         self._spoon = spoon_position(self.q, self.arm)
         self.spoon_speed = 0.0
+        self._bowl_prev = None       # world poses (R, p) of the bowl boxes at the last step
+        self.bowl_near_W = self._spoon.copy()
+        self.bowl_speed = 0.0
         self.torque = np.zeros(4)
         self._next_frame_t = 0.0
         self._next_viz_t = 0.0
@@ -391,19 +397,75 @@ class DrakePlant(SimulatedDrives):
             self._emit(name)
         pitch = float(spoon_pitch(self.q))
         mouth = self._head + self.person.mouth_offset
+        self.bowl_near_W, self.bowl_speed = self._bowl_nearest(mouth, h)
         for v in self.monitor.check(Sample(self.t, q_cmd, self.qd, self._drives, spoon,
-                                           self.spoon_speed, pitch, mouth, nominal)):
+                                           self.spoon_speed, pitch, mouth, nominal,
+                                           bowl_W=self.bowl_near_W,
+                                           bowl_speed=self.bowl_speed)):
             if self.monitor.counts[v.property] == 1:      # the first breach of each property
                 self._emit("safety_violation", property=v.property, message=v.message)
         self._n += 1
         if self._n % 10 == 0:
-            self.trace.append((self.t, *self.q, self.spoon_speed, float(np.linalg.norm(spoon - mouth))))
+            self.trace.append((self.t, *self.q, max(self.spoon_speed, self.bowl_speed),
+                               float(np.linalg.norm(self.bowl_near_W - mouth))))
         if self.t >= self._next_frame_t - 1e-12:
             self._next_frame_t += 1.0 / self.options.camera_rate_hz
             self._frame = self._capture()
         if self.viz is not None and self.t >= self._next_viz_t - 1e-12:
             self._next_viz_t += 1.0 / self.options.meshcat_rate_hz
             self.diagram.ForcedPublish(self.context)
+
+    def _spoon_bowl_boxes(self):
+        """The spoon bowl's collision boxes on the tool body: ``[(R_BG, p_BG, half_size)]``.
+
+        Its size is the URDF's (``spoon_bowl_collision`` on ``Link_tool``), read back from
+        SceneGraph, so P12 judges the geometry that is simulated.
+        """
+        from pydrake.geometry import Box
+
+        from ..errors import RobobkError
+
+        insp = self.scene_graph.model_inspector()
+        boxes = []
+        for gid in self.plant.GetCollisionGeometriesForBody(self.tool_body):
+            shape = insp.GetShape(gid)
+            if isinstance(shape, Box):
+                X = insp.GetPoseInFrame(gid)
+                boxes.append((X.rotation().matrix(), np.array(X.translation()),
+                              0.5 * np.array([shape.width(), shape.depth(), shape.height()])))
+        if not boxes:
+            raise RobobkError(f"the arm's tool body {self.arm.tool_frame!r} has no box collision "
+                              f"geometry: P12 needs the spoon bowl's size (models/robobk.urdf)")
+        return boxes
+
+    @property
+    def bowl_reach_m(self) -> float:
+        """Farthest point of the spoon bowl from the tool frame's origin (m)."""
+        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+        return max(float(np.max(np.linalg.norm(p + (corners * hs) @ R.T, axis=1)))
+                   for R, p, hs in self._bowl_boxes)
+
+    def _bowl_nearest(self, mouth, h):
+        """The spoon bowl's point nearest the mouth (world) and that material point's speed."""
+        X = self.plant.EvalBodyPoseInWorld(self.plant_context, self.tool_body)
+        R_WB, p_WB = X.rotation().matrix(), np.array(X.translation())
+        best, best_d, speed = None, math.inf, 0.0
+        poses = []
+        for i, (R_BG, p_BG, hs) in enumerate(self._bowl_boxes):
+            R, p = R_WB @ R_BG, R_WB @ p_BG + p_WB
+            poses.append((R, p))
+            c = np.clip(R.T @ (mouth - p), -hs, hs)      # nearest point in the box's frame
+            w = R @ c + p
+            d = float(np.linalg.norm(w - mouth))
+            if d < best_d or best is None:
+                best, best_d = w, d
+                if self._bowl_prev is not None:
+                    Rp, pp = self._bowl_prev[i]
+                    speed = float(np.linalg.norm(w - (Rp @ c + pp))) / h
+                else:
+                    speed = 0.0
+        self._bowl_prev = poses
+        return best, speed
 
     def _torques(self, qd, qdd):
         """DH joint torques the motion needs (inertia, Coriolis, gravity, the food on the spoon)."""

@@ -87,6 +87,7 @@ class Meal:
     face: object = None                   # the last FaceDetection that centred
     mouth: object = None                  # nominal mouth point (for the speed governor)
     bite_times: list = field(default_factory=list)
+    spoon_reach_m: float = 0.0            # the bowl's farthest point from the spoon centre
 
     def __post_init__(self):
         self.arm = self.arm or default_arm()
@@ -103,7 +104,7 @@ class Meal:
         """Slow ``traj`` down where the spoon passes near the face.
 
         Wherever the spoon comes within ``near_face_m`` (+ the margin for the
-        head's sway) of the mouth, time is stretched locally so the spoon's
+        head's sway, + ``spoon_reach_m``: the bowl's edge leads its centre) of the mouth, time is stretched locally so the spoon's
         speed stays under ``near_face_speed_mps``; the stretch ramps in and out
         smoothly (a sliding maximum, then a Hann window), the path is unchanged.
         """
@@ -117,7 +118,9 @@ class Meal:
         q, qd = traj.sample(t)
         pos = spoon_position(q, self.arm)
         speed = np.linalg.norm(np.gradient(pos, t, axis=0), axis=1)
-        near = np.linalg.norm(pos - self.mouth, axis=1) < p.near_face_m + p.near_face_margin_m
+        # the spoon centre is governed wherever any point of the bowl may be near the face
+        near = (np.linalg.norm(pos - self.mouth, axis=1)
+                < p.near_face_m + p.near_face_margin_m + self.spoon_reach_m)
         f = np.ones(samples)
         f[near] = np.maximum(1.0, speed[near] / p.near_face_speed_mps)
         if f.max() <= 1.0:

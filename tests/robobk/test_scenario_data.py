@@ -8,7 +8,7 @@ import pytest
 from robobk.errors import DataFileError
 from robobk.kinematics import default_arm, spoon_pitch, spoon_position
 from robobk.poses import REQUIRED_POSES, load_poses, pose_sequence
-from robobk.scenario import (MODELS_DIR, Scenario, bowl_position, feeding_points,
+from robobk.scenario import (MODELS_DIR, Scenario, bowl_position, default_scenario, feeding_points,
                              load_scenario, mouth_position)
 from robobk.schema import from_data
 
@@ -25,7 +25,7 @@ def test_scene_frames_come_from_the_model_directives():
     m, b = mouth_position(), bowl_position()
     assert m[2] > 0.2 and b[2] < 0.05          # mouth above the table, food near it
     start, feed = feeding_points()
-    assert np.linalg.norm(feed - m) == pytest.approx(0.030)
+    assert np.linalg.norm(feed - m) == pytest.approx(default_scenario().feeding.stand_off_mm / 1000.0)
     assert np.linalg.norm(start - feed) == pytest.approx(0.080)
 
 
@@ -38,7 +38,7 @@ def models_copy(tmp_path):
 
 def test_unknown_key_is_named_with_line(models_copy):
     f = models_copy / "scenario.yaml"
-    f.write_text(f.read_text().replace("  stand_off_mm: 30.0", "  standoff_mm: 30.0"))
+    f.write_text(f.read_text().replace("  stand_off_mm:", "  standoff_mm:"))
     with pytest.raises(DataFileError) as e:
         load_scenario(f)
     msg = str(e.value)

@@ -74,6 +74,26 @@ def test_p12_speed_near_the_face_and_the_keep_out_sphere():
     assert props(monitor("X6"), sample(spoon=(0.235, 0, 0.30))) == ["P12"]          # 0.015 m
 
 
+def test_p12_judges_the_bowls_nearest_point_and_its_speed():
+    def with_bowl(bowl, bowl_speed=0.0, spoon=(0.205, 0, 0.30), speed=0.0):
+        s = sample(spoon=spoon, speed=speed)
+        s.bowl_W, s.bowl_speed = np.asarray(bowl, float), bowl_speed
+        return s
+
+    # the centre 45 mm out, the bowl's tip 15 mm: inside the sphere
+    m = monitor("X6")
+    assert props(m, with_bowl((0.235, 0, 0.30))) == ["P12"]
+    assert m.min_mouth_distance_m == pytest.approx(0.015) and m.min_centre_distance_m == pytest.approx(0.045)
+    assert props(monitor("X6"), with_bowl((0.225, 0, 0.30))) == []                 # tip 25 mm
+    # near the face by the tip (centre 0.12 m out): the tip's speed counts ...
+    assert props(monitor("X5"), with_bowl((0.16, 0, 0.30), 0.06, spoon=(0.13, 0, 0.30))) == ["P12"]
+    # ... and so does the centre's, when it is the faster
+    assert props(monitor("X5"), with_bowl((0.16, 0, 0.30), 0.01, spoon=(0.13, 0, 0.30),
+                                          speed=0.06)) == ["P12"]
+    assert props(monitor("X5"), with_bowl((0.16, 0, 0.30), 0.04, spoon=(0.13, 0, 0.30))) == []
+    assert props(monitor("X5"), with_bowl((0.16, 0, 0.30), float("nan"))) == ["P12"]
+
+
 def test_p13_joint_limits_and_motor_capacity():
     assert props(monitor("X2"), sample(q=[0, math.radians(145), 0, 0])) == ["P13"]
     assert props(monitor("X2"), sample(torque=[0, 1.27, 0, 0])) == ["P13"]
