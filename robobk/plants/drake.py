@@ -138,6 +138,21 @@ def build_diagram(scenario, options: DrakePlantOptions, meshcat=None):
                 person_xyz=person_xyz, X_BC=X_BC, cam_body=cam_body, viz=viz, info=info)
 
 
+def _collision_pairs(qo):
+    """Names of the colliding geometry pairs, or ``[("?", "?")]`` when none can be named.
+
+    ``HasCollisions`` is true for faces that touch with zero depth, where
+    ``ComputePointPairPenetration`` finds no pair; the signed-distance query
+    (within a micrometre) names those.
+    """
+    insp = qo.inspector()
+    pairs = [(insp.GetName(p.id_A), insp.GetName(p.id_B)) for p in qo.ComputePointPairPenetration()]
+    if not pairs:
+        pairs = [(insp.GetName(p.id_A), insp.GetName(p.id_B))
+                 for p in qo.ComputeSignedDistancePairwiseClosestPoints(1e-6)]
+    return pairs or [("?", "?")]
+
+
 class DrakePlant(SimulatedDrives):
     """A :class:`~robobk.plants.Plant` simulated with Drake (see the module notes)."""
 
@@ -203,6 +218,7 @@ class DrakePlant(SimulatedDrives):
         self._stalled = np.zeros(4, dtype=bool)
         self._events: list[PlantEvent] = []
         self._in_collision = False
+        self._contacts = set()
         self._torque_key = None
         self._nominal = np.zeros(4)
         self._last_check_q = None
@@ -377,14 +393,19 @@ class DrakePlant(SimulatedDrives):
             qo = self.scene_graph.get_query_output_port().Eval(self.sg_context)
             hit = qo.HasCollisions()
         else:
-            hit = self._in_collision
-        if hit and not self._in_collision:
-            insp = qo.inspector()
-            pairs = [(insp.GetName(p.id_A), insp.GetName(p.id_B))
-                     for p in qo.ComputePointPairPenetration()]
-            if pairs:
-                self._emit("collision", pairs=pairs[:4])
+            qo, hit = None, self._in_collision
+        if hit and qo is not None:
+            # every contact SceneGraph reports is a collision, whether or not a pair can be
+            # named (faces that just touch have no penetration pair); a contact that persists
+            # is reported once, and a new pair while it persists is reported again
+            pairs = _collision_pairs(qo)
+            new = [p for p in pairs if p not in self._contacts]
+            if new:
+                self._emit("collision", pairs=new[:4])
                 self._halt("collision")
+            self._contacts = set(pairs)
+        elif not hit:
+            self._contacts = set()
         self._in_collision = hit
         # spoon, food, person
         spoon = spoon_position(self.q, self.arm)
