@@ -12,7 +12,8 @@ Drive model
     asks Drake's inverse dynamics what torque that motion needs (inertia,
     Coriolis, gravity, the food on the spoon, a person pushing).  A joint
     whose motor cannot deliver it (holding torque × reduction × η) **stalls**:
-    it stops following (missed steps) and the plant raises ``stall``.
+    it stops following (missed steps) and the plant raises ``stall`` — while
+    moving or holding still, whenever the drives are on.
     Unpowered drives hold by the drive train's friction (assumed).
 Checks at every step
     Joint limits (``limit`` event, the move stops), collisions between
@@ -362,12 +363,15 @@ class DrakePlant(SimulatedDrives):
             motor = nominal.copy()
             motor[ov[0]] += ov[1]
         self.torque = nominal
-        if self._move is not None and self._drives:
+        if self._drives:
+            # a powered stepper must deliver the torque whether it moves or holds still:
+            # a person pushing a halted arm harder than the holding torque slips it too
             over = (np.abs(motor) > self.arm.torque_capacity) & ~self._stalled
             if over.any():
                 for j in np.flatnonzero(over):
                     self._emit("stall", joint=f"J{j + 1}", required_Nm=round(float(abs(motor[j])), 4),
-                               capacity_Nm=round(float(self.arm.torque_capacity[j]), 4))
+                               capacity_Nm=round(float(self.arm.torque_capacity[j]), 4),
+                               moving=self._move is not None)
                 self._stalled |= over
                 self.q = np.where(over, q_old, self.q)
                 self.qd = np.where(over, 0.0, self.qd)
