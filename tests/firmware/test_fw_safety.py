@@ -76,6 +76,35 @@ def test_watchdog_fires_when_the_host_goes_silent(sim, ready):
     assert st["alarm"] == Alarm.WATCHDOG and st["homed"] == 0
 
 
+def test_garbage_and_half_frames_do_not_feed_the_watchdog(sim, ready):
+    """Only a whole valid frame feeds the watchdog: a babbling line (random bytes, frames
+    cut short, frames with a bad CRC) while the host is otherwise silent still stops it."""
+    import random
+
+    from robobk.hardware.frames import encode_command, encode_frame
+
+    link = ready
+    _moving(sim, link, steps=8000)
+    link.stop_heartbeat()
+    t0 = sim.status()
+    rng = random.Random(3)
+    ping = encode_frame(9, encode_command(Command.PING))
+    bad_crc = ping[:-2] + bytes([ping[-2] ^ 0x55]) + ping[-1:]
+    ev = None
+    while ev is None:
+        junk = bytes(b for b in rng.randbytes(24) if b != 0x7E)   # no SYNC: nothing completes
+        for chunk in (junk, ping[:3], bad_crc, ping[:-1] + b"\x00"):
+            link.send_raw(chunk)
+        events = [e for e in link.drain_events() if e.kind == Event.WATCHDOG]
+        ev = events[0] if events else None
+        st = sim_wait(sim, 0.02)
+        assert st.cycle - t0.cycle < 5 * WATCHDOG_MS * F_CPU // 1000, "the watchdog never fired"
+    s = _stopped(sim)
+    assert not s.enabled
+    link.start_heartbeat()
+    assert link.command(Command.STATUS)["alarm"] == Alarm.WATCHDOG
+
+
 def test_heartbeat_keeps_the_watchdog_fed(sim, ready):
     link = ready
     sim_wait(sim, 1.0)   # four watchdog periods (simulated) with only heartbeats on the wire
