@@ -278,6 +278,8 @@ class SerialPlant:
         if self._move is not None:
             self._move["stopping"] = True
         self._safe(Command.STOP)
+        if self._move is not None:
+            self._poll()      # a STATUS taken after the STOP: see _pump
 
     def estop(self) -> None:
         self._safe(Command.ESTOP)
@@ -422,6 +424,8 @@ class SerialPlant:
             was = self._status["flags"] & Flag.ESTOP_PIN
             if was and not st["flags"] & Flag.ESTOP_PIN:
                 self._emit("estop_released", source="pin")
+        m = self._move
+        st["stop_seen"] = bool(m is not None and m["stopping"])
         self._status = st
         q = self._q()
         if self._q_prev is not None and t > self._q_prev[0]:
@@ -465,6 +469,15 @@ class SerialPlant:
     def _pump(self):
         with self._ev_lock:
             evs, self._fw_events = self._fw_events, []
+        self._pump_events(evs)
+        # A STOP drops the queued MOVEs of a multi-MOVE trajectory: the MOVE_DONE of its last
+        # MOVE never comes.  The stop is over when the firmware is at rest with nothing queued.
+        m, st = self._move, self._status
+        if (m is not None and m["stopping"] and st is not None and st.get("stop_seen")
+                and st["state"] != State.MOVING and st["queue"] == 0):
+            self._end_move("move_stopped", reason="stop")
+
+    def _pump_events(self, evs):
         for ev in evs:
             f = ev.fields
             if ev.kind == Event.MOVE_DONE:

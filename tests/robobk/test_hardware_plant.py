@@ -38,6 +38,7 @@ def test_is_a_plant_and_homed(plant):
 def test_move_arrives_at_the_target_in_steps(plant):
     q0 = np.array(plant.joint_state().q)
     q1 = q0 + np.radians([4.0, -3.0, 5.0, 8.0])
+    pulses0 = plant.sim.status().pos
     mid = plant.move(trapezoid(q0, q1, plant.arm), tag="t")
     ev = _until(plant, {"move_done"})
     done = [e for e in ev if e.name == "move_done"]
@@ -45,7 +46,9 @@ def test_move_arrives_at_the_target_in_steps(plant):
     plant.advance(0.05)
     st = plant.snapshot()
     assert st["steps"] == [int(s) for s in angles_to_steps(q1, plant.arm)]
-    assert plant.sim.status().steps != (0, 0, 0, 0)
+    # the simulated motors really turned by the commanded steps (J4 has no homing offset)
+    moved = [int(a - b) for a, b in zip(angles_to_steps(q1, plant.arm), angles_to_steps(q0, plant.arm))]
+    assert plant.sim.status().pos[3] - pulses0[3] == moved[3] != 0
 
 
 def test_move_beyond_the_joint_limits_is_rejected(plant):
@@ -192,3 +195,20 @@ def test_a_failed_start_leaves_no_simulator_and_no_drivers_on(monkeypatch):
         SerialPlant("sim", options=opts)
     assert len(started) == 1
     assert started[0]._proc.poll() is not None        # the harness exited
+
+
+def test_stop_ends_a_trajectory_of_several_firmware_moves(plant):
+    """A trajectory that is not one trapezoid becomes several MOVEs; STOP drops the queued
+    ones, so the last MOVE's MOVE_DONE never comes: the stop must still end the move."""
+    from robobk.motion import through_poses
+
+    q0 = np.array(plant.joint_state().q)
+    qa = q0 + np.radians([10.0, 0.0, 0.0, 10.0])
+    q1 = q0 + np.radians([20.0, 0.0, 0.0, 20.0])
+    mid = plant.move(through_poses([q0, qa, q1], plant.arm), tag="multi")
+    plant.advance(0.1)
+    plant.stop()
+    ev = _until(plant, {"move_stopped", "move_done"})
+    ends = [e for e in ev if e.data.get("move_id") == mid]
+    assert [(e.name, e.data.get("reason")) for e in ends] == [("move_stopped", "stop")]
+    assert not plant.joint_state().moving
