@@ -7,7 +7,7 @@ BIN   := $(VENV)/bin
 STAMP := $(VENV)/.robobk-installed
 JOBS  ?= 2
 
-.PHONY: setup demo test bench firmware clean
+.PHONY: setup demo test bench verify firmware clean
 
 setup: $(STAMP)
 
@@ -17,13 +17,22 @@ $(STAMP): pyproject.toml scripts/setup.sh scripts/system-packages.txt
 
 demo: setup
 	$(BIN)/robobk check models/feeding.net.yaml
+	$(BIN)/robobk verify models/feeding.net.yaml --out runs/verify-feeding
 	$(BIN)/robobk simulate --bites 3
 
 test: setup
 	$(BIN)/python -m pytest -n $(JOBS) -q --doctest-modules petri tests
 
 bench: setup
+	$(BIN)/python -m pip install -q -e '.[test,bench]'
 	$(BIN)/python -m verification.bench
+
+verify: setup
+	$(BIN)/robobk verify models/feeding.net.yaml --cross-check spin --out runs/verify-feeding
+	$(BIN)/robobk verify models/feeding.net.yaml --compose models/plant.net.yaml \
+	    --compose models/faults.net.yaml --properties models/composed.properties.yaml \
+	    --portions 1000 --cross-check spin --out runs/verify-composed
+	$(BIN)/robobk verify model --out runs/verify-model
 
 firmware:
 	$(MAKE) -C firmware
