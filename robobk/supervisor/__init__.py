@@ -7,7 +7,7 @@ feeding robot's place actions.
 
 from .config import DEFAULT_EVENT_SIGNALS, SUPERVISOR_FILE, SupervisorConfig, TimeoutSpec, load_config
 from .core import Action, ActionContext, BindingError, Supervisor
-from .invariants import broken_invariants, p_invariant_basis
+from petri.invariants import broken_invariants, p_invariant_basis
 from .log import JsonlLog, MemoryLog, read_log
 from .queue import Event, EventQueue
 from .watchdog import Watchdog

@@ -44,7 +44,7 @@ from typing import Callable, Mapping
 
 from ..errors import RobobkError
 from .config import SupervisorConfig, TimeoutSpec
-from .invariants import broken_invariants, p_invariant_basis
+from petri.invariants import broken_invariants, p_invariant_basis
 from .log import MemoryLog
 from .queue import Event, EventQueue
 

@@ -7,7 +7,7 @@ import importlib
 
 import pytest
 
-MODULES = ["robobk.supervisor.core", "robobk.supervisor.queue", "robobk.supervisor.invariants",
+MODULES = ["robobk.supervisor.core", "robobk.supervisor.queue",
            "robobk.supervisor.config", "robobk.supervisor.replay", "robobk.plants.base",
            "robobk.plants.ideal", "robobk.safety", "robobk.perception", "robobk.person",
            "robobk.supervisor.watchdog"]

@@ -1,17 +1,19 @@
-"""P-invariants of a net, computed exactly from its incidence matrix.
+"""P-invariants of a net as an exact integer basis of the null space of Cᵀ.
 
 A P-invariant is an integer vector ``y`` with ``yᵀ·C = 0`` (``C`` the
 incidence matrix, places × transitions): every firing keeps ``y·m`` constant,
 so every reachable marking satisfies ``y·m = y·m₀``.  A marking that breaks
 one was not reached by the firing rule (a bug, a corrupted state, a bad
-hand-edit): the supervisor then refuses to continue.
+hand-edit), which is how a run-time interpreter of the net can notice one.
 
 Notes
 -----
 The basis is the rational null space of ``Cᵀ`` by Gauss–Jordan elimination
 in exact fractions (cost O(|P|²·|T|)), each vector scaled to coprime
 integers.  Any basis will do for the check: a marking satisfies every
-invariant exactly when it satisfies the basis.
+invariant exactly when it satisfies the basis.  Unlike the minimal
+semi-positive invariants of :func:`petri.structural.p_invariants` (possibly
+exponentially many), a basis has at most |P| vectors and is always complete.
 
 Examples
 --------
