@@ -15,7 +15,8 @@ frames:
 feeding:
   stand_off_mm: 50.0          # spoon bowl centre this far in front of the mouth point when feeding;
                               # its tip leads by 20 mm (P12 judges the whole bowl, keep-out 20 mm)
-  approach_mm: 80.0           # straight-line approach from this far out, spoon level
+  approach_mm: 60.0           # straight-line approach from this far out, spoon level (the start
+                              # stays 110 mm from the mouth, where it was with the 30 mm stand-off)
   approach_direction: [-1.0, 0.0, 0.0]   # from the mouth towards the waiting spoon (world)
   pitch_deg: 0.0              # spoon level on the approach
   elbow: up

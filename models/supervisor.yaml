@@ -23,7 +23,7 @@ supervisor:
     # Motion places: a move the plant rejected or that never ends (a stall the plant does not
     # report, a lost reply) would leave the place waiting for ever.  Each bound is several
     # times what the place takes in a simulated meal at speed_scale 0.5 (X2 1.5 s, X3 3 s per
-    # scoop with up to 2 retries, X5 7.4 s, X7 3.2 s); a slower speed_scale needs longer bounds.
+    # scoop with up to 2 retries, X5 6.8 s, X7 2.5 s); a slower speed_scale needs longer bounds.
     # X2/X3/X5 pause (u10 -> X9: motion held, drives on, a person confirms; the same place a
     # pause request leads to).  X7 has no pause arc: its u10 means "meal over -> X0", which would
     # park, i.e. start another move after one that did not finish; so X7 stops (u8 -> X8).

@@ -26,7 +26,7 @@ def test_scene_frames_come_from_the_model_directives():
     assert m[2] > 0.2 and b[2] < 0.05          # mouth above the table, food near it
     start, feed = feeding_points()
     assert np.linalg.norm(feed - m) == pytest.approx(default_scenario().feeding.stand_off_mm / 1000.0)
-    assert np.linalg.norm(start - feed) == pytest.approx(0.080)
+    assert np.linalg.norm(start - feed) == pytest.approx(default_scenario().feeding.approach_mm / 1000.0)
 
 
 @pytest.fixture
