@@ -64,16 +64,10 @@ def load_options(path, sim_home_q=None, arm=None):
     from ..schema import load_dataclass
 
     if path:
-        from petri.yamlio import load_yaml
-
         from ..errors import DataFileError
+        from ..schema import load_data_yaml
 
-        try:
-            doc = load_yaml(path)
-        except DataFileError:
-            raise
-        except Exception as exc:  # noqa: BLE001 - the YAML layer's NetFileError
-            raise DataFileError(exc.file, exc.where, exc.expected, exc.found) from None
+        doc = load_data_yaml(path)
         opts = load_dataclass(SerialPlantOptions, doc)
         bad = opts.problem()
         if bad is not None:
