@@ -62,8 +62,9 @@ void stepper_init(void) {
 /*
  * Step tick.  Touches: the segment ring's tail, cur/acc/pos/j4_phase, the step, dir, J4 and
  * enable outputs, stepper_halt/done/limit flags.  Reads the abort pin and the limit inputs.
- * Budget: a tick is F_CPU / RBK_STEP_TICK_HZ = 640 cycles; this body takes about 150 cycles
- * with four axes stepping (measured by `make -C firmware bench` through the A5 probe).
+ * Budget: a tick is F_CPU / RBK_STEP_TICK_HZ = 640 cycles; this body takes about 350 cycles
+ * on average and 490 at most with four axes stepping, 115 idle (measured by the benchmark
+ * through the A5 probe, docs/firmware.md), which leaves the UART ISR and the main loop room.
  */
 ISR(TIMER1_COMPA_vect) {
     PROBE_PORT |= _BV(PROBE_BIT);
