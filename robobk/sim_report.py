@@ -43,7 +43,7 @@ def figures(result) -> dict[str, bytes]:
     ax.axvline(lim.keepout_m, color="r", lw=0.8, label=f"keep-out {lim.keepout_m} m")
     ax.hlines(lim.max_speed_near_face_mps, 0, lim.near_face_m, color="r", lw=1.2,
               label=f"P12 {lim.max_speed_near_face_mps} m/s")
-    ax.set_xlabel("spoon distance to the mouth (m)")
+    ax.set_xlabel("spoon bowl's nearest point: distance to the mouth (m)")
     ax.set_ylabel("spoon speed (m/s)")
     ax.set_xscale("log")
     ax.legend(fontsize=8)

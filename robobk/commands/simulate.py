@@ -115,7 +115,8 @@ def _print_summary(s) -> None:
     if s["time_per_bite_s"]:
         print(f"time per bite        {', '.join(f'{x:.1f}' for x in s['time_per_bite_s'])} s")
     print(f"final place          {s['final_place']} (drives {'on' if s['drives_enabled'] else 'off'})")
-    print(f"min mouth distance   {s['min_mouth_distance_m']} m")
+    print(f"min mouth distance   {s['min_mouth_distance_m']} m (spoon bowl's nearest point; "
+          f"centre {s['min_spoon_centre_distance_m']} m)")
     print(f"peak speed near face {s['peak_speed_near_face_mps']} m/s")
     print(f"peak torque / motor  {s['peak_torque_ratio']}")
     print(f"faults               {', '.join(f['event'] for f in s['faults']) or 'none'}")
