@@ -147,10 +147,11 @@ class Link:
     def start_heartbeat(self, period: float = WATCHDOG_MS * 0.4e-3):
         """Keep the watchdog fed: PING whenever nothing was sent for ``period`` seconds."""
         self.stop_heartbeat()
-        self._hb_stop = threading.Event()
+        stop = self._hb_stop = threading.Event()
 
         def beat():
-            while not self._hb_stop.wait(period / 2):
+            # this thread's own event: a later start_heartbeat() must not revive it
+            while not stop.wait(period / 2):
                 if time.monotonic() - self._last_tx >= period:
                     try:
                         self.command(Command.PING)
@@ -165,7 +166,9 @@ class Link:
         self._hb_stop.set()
         t = self._hb_thread
         if t and t.is_alive() and threading.current_thread() is not t:
-            t.join(timeout=1.0)
+            # a PING in flight ends within its retransmissions: after this, no heartbeat
+            # frame goes out (a watchdog test relies on the silence)
+            t.join(timeout=(self.retries + 1) * self.timeout + 1.0)
         self._hb_thread = None
 
     # -- events ---------------------------------------------------------------------------------

@@ -147,3 +147,33 @@ def test_link_reconnects_when_the_port_drops():
         assert link.stats["reconnects"] >= 1
         assert link.command(Command.PING)["protocol"] == 1
     srv.close()
+
+
+def test_stopping_the_heartbeat_mid_ping_leaves_one_quiet_link():
+    """stop_heartbeat() while a heartbeat PING is retrying against a silent peer: after it
+    returns no heartbeat frame follows, and a restarted heartbeat is the only one."""
+    import threading
+
+    master, slave = os.openpty()
+    try:
+        link = Link(os.ttyname(slave), heartbeat=None, handshake=False, timeout=0.25,
+                    retries=6, reconnect=False)
+        try:
+            link.start_heartbeat(0.05)
+            t0 = time.monotonic()
+            time.sleep(0.15)                       # a PING is now retrying (7 x 0.25 s)
+            link.stop_heartbeat()
+            sent = link.stats["sent"]
+            time.sleep(0.6)
+            assert link.stats["sent"] == sent      # silence: nothing in flight any more
+            link.start_heartbeat(0.05)
+            time.sleep(max(0.2, 2.2 - (time.monotonic() - t0)))   # the first PING is over
+
+            beats = [t for t in threading.enumerate() if t.name == "robobk-link-hb"]
+            assert len(beats) == 1
+        finally:
+            link.close()
+        assert not [t for t in threading.enumerate() if t.name == "robobk-link-hb"]
+    finally:
+        os.close(master)
+        os.close(slave)
