@@ -120,3 +120,9 @@ def test_a_push_on_an_arm_holding_still_stalls_a_powered_joint(plant, poses, tor
         assert stall[0].data["moving"] is False
         assert stall[0].data["required_Nm"] > stall[0].data["capacity_Nm"]
         assert stall[0].time >= 0.2
+
+
+def test_the_governors_bowl_reach_from_the_urdf_agrees_with_drakes_geometry(plant):
+    from robobk.supervisor.actions import spoon_bowl_reach
+
+    assert spoon_bowl_reach(default_scenario(), plant.arm) == pytest.approx(plant.bowl_reach_m, abs=1e-9)

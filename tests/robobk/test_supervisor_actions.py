@@ -74,3 +74,27 @@ def test_the_feeding_parameters_load_and_are_checked(tmp_path):
         load_feeding_params(p)
     with pytest.raises(ValueError):
         FeedingParams(picks=())
+
+
+def test_the_governor_reaches_as_far_as_the_spoon_bowls_edge():
+    # a straight line whose spoon centre stays between near_face + margin and that plus the
+    # bowl's reach from the mouth: only the bowl's leading edge comes near the face
+    from robobk.motion import cartesian_line
+    from robobk.supervisor.actions import spoon_bowl_reach
+
+    sc, params = default_scenario(), load_feeding_params()
+    reach = spoon_bowl_reach(sc)
+    assert reach == pytest.approx(0.5 * np.sqrt(0.025**2 + 0.006**2 + 0.040**2))   # the URDF box
+    zone = params.near_face_m + params.near_face_margin_m
+    m = mouth_position(sc)
+    u = np.array([-1.0, 0.0, 0.0])
+    a, b = m + u * (zone + 0.6 * reach) + [0, 0.06, 0], m + u * (zone + 0.6 * reach) - [0, 0.06, 0]
+    line = cartesian_line(a, b, 0.0, "up", v_lin=0.2, a_lin=0.5)
+    v, d = spoon_speeds(line)
+    assert d.min() > zone and v.max() > 0.05
+    bare = Meal(bites=1, poses=load_poses(), scenario=sc, params=params, spoon_reach_m=0.0)
+    assert bare.govern(line).duration == line.duration                 # the centre alone: untouched
+    full = Meal(bites=1, poses=load_poses(), scenario=sc, params=params)  # reach from the URDF
+    assert full.spoon_reach_m == reach
+    v2, _ = spoon_speeds(full.govern(line))
+    assert v2.max() <= params.near_face_speed_mps * 1.05
