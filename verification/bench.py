@@ -51,7 +51,8 @@ def machine() -> dict:
         pass
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
                             capture_output=True, text=True).stdout.strip()
-    return {"cpu": cpu, "cores": os.cpu_count(), "memory": mem,
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    return {"cpu": cpu, "cores": os.cpu_count(), "memory": mem, "load_at_start": load,
             "python": platform.python_version(), "os": platform.platform(), "commit": commit}
 
 
@@ -90,7 +91,7 @@ def main(argv=None) -> int:
         f"Written by `{command}` on {when}, commit `{info['commit']}`.",
         "",
         f"Machine: {info['cpu']}, {info['cores']} cores, {info['memory']}; Python {info['python']}; "
-        f"{info['os']}.",
+        f"{info['os']}. Load average at the start (1, 5, 15 min): {info['load_at_start']}.",
         "",
         "Figures are measured in this one run; peers named in a section ran in the same run on the "
         "same machine. Targets come from the issues; a figure that misses its target says so.",
