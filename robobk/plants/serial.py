@@ -53,6 +53,10 @@ from .base import JointState, PlantEvent
 
 __all__ = ["SerialPlant", "SerialPlantOptions", "MOVE_TARGET_MAX"]
 
+#: a trajectory sent as several MOVEs cruises this many times slower than the average
+#: speeds of its segments (see :meth:`SerialPlant.move`)
+GOVERNED_MARGIN = 1.15
+
 #: the firmware refuses MOVE targets beyond this many steps (RANGE)
 MOVE_TARGET_MAX = 2**30 - 1
 
@@ -252,10 +256,14 @@ class SerialPlant:
             seg_t = max(0.0, t[i] - prev_t)
             if k > 1 and seg_t > 0:
                 # the firmware's trapezoid of this duration cruises above the segment's
-                # average speed; add one ramp time so it cruises at the average instead
+                # average speed; add one ramp time so it cruises at the average instead,
+                # and cruise GOVERNED_MARGIN slower still: a governed trajectory runs at
+                # its speed limit, and the average of a segment is above the slowest speed
+                # inside it (a move may end later than asked, never sooner)
                 d = np.abs(steps[j] - prev_steps).astype(float)
                 ax = int(np.argmax(d))
-                seg_t += (d[ax] / seg_t) / self._accel_steps[ax]
+                v = d[ax] / (seg_t * GOVERNED_MARGIN)
+                seg_t = d[ax] / v + v / self._accel_steps[ax]
             prev_steps = steps[j]
             ms = int(round(min(65.535, seg_t) * 1000))
             prev_t = t[i]
