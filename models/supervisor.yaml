@@ -46,10 +46,10 @@ feeding:
   picks: [pick_1, pick_2, pick_3]
   near_face_m: 0.10            # P12: within this distance of the mouth ...
   near_face_margin_m: 0.02     # (+ margin for the head's sway)
-  near_face_speed_mps: 0.02    # ... every move is slowed so the spoon stays under this speed:
-                               # 2.5x under P12's 0.05, because on the firmware a governed move
-                               # runs as a few MOVEs, each cruising at its segment's average, and
-                               # the twin saw 0.051 m/s at 0.03 (0.02 keeps the real arm inside)
+  near_face_speed_mps: 0.03    # ... every move is slowed so the spoon stays under this speed
+  near_face_speed_firmware_mps: 0.02   # the same on the firmware (robobk run): a governed move
+                               # runs there as a few MOVEs cruising at their segments' averages,
+                               # and at 0.03 the twin measured 0.051 m/s against P12's 0.05
   via_deg: [-30.0, 110.0, -110.0, 0.0]   # waypoint between the bowl and the face: spoon level,
                                          # clear of the face (the direct joint path passes 6 cm from it)
 

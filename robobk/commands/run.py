@@ -117,6 +117,7 @@ def _scaled_timeouts(net, config, factor):
 def run(args) -> int:
     from petri.io import load_net
 
+    from dataclasses import replace
     from ..errors import RobobkError
     from ..person import load_person
     from ..plants.serial import SerialPlant
@@ -139,6 +140,8 @@ def run(args) -> int:
     if args.timeout_scale != 1.0:
         config = _scaled_timeouts(net, config, args.timeout_scale)
     params = load_feeding_params(None)
+    # the firmware approximates a governed move by a few MOVEs: govern it slower (data)
+    params = replace(params, near_face_speed_mps=params.near_face_speed_firmware_mps)
     opts = load_options(args.hardware, poses["home"] if args.port == "sim" else None)
     twin = None
     if not args.no_twin:

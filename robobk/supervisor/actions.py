@@ -61,10 +61,14 @@ class FeedingParams:
     near_face_m: float = 0.10
     near_face_margin_m: float = 0.02
     near_face_speed_mps: float = 0.03
+    # on the firmware a governed move runs as a few MOVEs, each cruising at its segment's
+    # average speed: `robobk run` governs to this slower speed to keep P12's margin there
+    near_face_speed_firmware_mps: float = 0.02
     via_deg: tuple[float, float, float, float] = (-30.0, 110.0, -110.0, 0.0)
 
     def __post_init__(self):
-        for k in ("ibvs_gain_rad_per_px", "ibvs_period_s", "centred_px", "sweep_dwell_s"):
+        for k in ("ibvs_gain_rad_per_px", "ibvs_period_s", "centred_px", "sweep_dwell_s",
+                  "near_face_speed_mps", "near_face_speed_firmware_mps"):
             if not getattr(self, k) > 0:
                 raise ValueError(f"{k} must be > 0, found {getattr(self, k)}")
         if self.centred_hold_s < 0:
