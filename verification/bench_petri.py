@@ -27,7 +27,7 @@ from pathlib import Path
 from petri import Net, Place, Transition
 
 ROOT = Path(__file__).resolve().parents[1]
-MCC = Path("/work/shared/data/mcc")
+MCC = Path(__file__).resolve().parents[1] / "tests" / "data" / "mcc"
 
 TARGETS = {"states_per_s": 1_000_000, "x_pm4py": 1000, "x_spin": 4, "bytes_per_state_64": 32}
 

@@ -14,7 +14,7 @@ from petri.io import load_net
 from petri.mcc import answer, load_properties, loads_properties, state_space_lines
 from robobk.cli import main
 
-MCC = Path("/work/shared/data/mcc")
+MCC = Path(__file__).resolve().parents[1] / "data" / "mcc"
 MODELS = ["Philosophers-PT-000005", "TokenRing-PT-005", "SharedMemory-PT-000005",
           "IBM319-PT-none", "Dekker-PT-010", "Peterson-PT-2", "Philosophers-PT-000010"]
 

@@ -18,7 +18,7 @@ from petri.promela import to_promela
 from verification.spin import cross_check, run_spin
 
 MODELS = Path(__file__).resolve().parents[2] / "models"
-MCC = Path("/work/shared/data/mcc")
+MCC = Path(__file__).resolve().parents[1] / "data" / "mcc"
 
 
 def composed(k):

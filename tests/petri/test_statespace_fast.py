@@ -16,7 +16,7 @@ from petri.fast import Layout, count_states, implied_places, reachability_graph
 from petri.io import load_net
 from petri.statespace import explore
 
-MCC = Path("/work/shared/data/mcc")
+MCC = Path(__file__).resolve().parents[1] / "data" / "mcc"
 SMALL_MCC = ["Philosophers-PT-000005", "TokenRing-PT-005", "SharedMemory-PT-000005",
              "IBM319-PT-none", "Dekker-PT-010", "Peterson-PT-2"]
 

@@ -18,7 +18,7 @@ from petri.structural import (StructuralLimit, commoner, is_free_choice, is_stat
                               semiflows, structural_bounds, t_invariants)
 
 FEEDING = Path(__file__).resolve().parents[2] / "models" / "feeding.net.yaml"
-MCC = Path("/work/shared/data/mcc")
+MCC = Path(__file__).resolve().parents[1] / "data" / "mcc"
 
 
 def _vec(net, d, names):
