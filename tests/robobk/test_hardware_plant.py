@@ -63,6 +63,25 @@ def test_move_beyond_the_joint_limits_is_rejected(plant):
         ("move_rejected", "joint limit")]
 
 
+def test_a_move_through_a_joint_limit_between_its_ends_is_rejected(plant):
+    """Every knot is checked, not only where the move starts and ends: a trajectory that
+    leaves J2's range in its middle (at a knot the plant would not even send as a MOVE
+    target) is refused before anything is sent, and nothing moves."""
+    from robobk.motion import JointTrajectory
+
+    q0 = np.array(plant.joint_state().q)
+    q = np.repeat(q0[None], 21, axis=0)
+    q[7, 1] = plant.arm.upper[1] + 0.05
+    assert plant.arm.within_limits(q[[0, -1]]).all() and not plant.arm.within_limits(q).all()
+    pos0 = plant.sim.status().pos
+    mid = plant.move(JointTrajectory(np.linspace(0.0, 2.0, 21), q))
+    ev = plant.events()
+    assert [(e.name, e.data["reason"]) for e in ev if e.data.get("move_id") == mid] == [
+        ("move_rejected", "joint limit")]
+    plant.advance(0.1)
+    assert plant.sim.status().pos == pos0 and not plant.joint_state().moving
+
+
 def test_estop_then_enable_rehomes(plant):
     q0 = np.array(plant.joint_state().q)
     mid = plant.move(trapezoid(q0, q0 + np.radians([20, 0, 0, 0]), plant.arm))

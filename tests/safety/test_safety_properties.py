@@ -141,3 +141,21 @@ def test_the_thresholds_are_data_and_a_bad_one_names_its_line(tmp_path):
     bad.write_text(text.replace("keepout_m: 0.02", "keepout_m: near"))
     with pytest.raises(DataFileError, match=rf"line {line}"):
         load_safety_limits(bad)
+
+
+def test_p13_judges_every_joint_the_wrist_too():
+    """Each joint alone beyond its limit, or needing more torque than its motor gives, is a
+    P13 breach naming that joint: the wrist (J4, the smallest motor) as much as the others."""
+    for j in range(4):
+        q = np.zeros(4)
+        q[j] = UPPER[j] + math.radians(1.0)
+        (v,) = monitor("X2").check(sample(q=q))
+        assert (v.property, v.message.split()[0]) == ("P13", f"J{j + 1}")
+        q[j] = LOWER[j] - math.radians(1.0)
+        assert [v.property for v in monitor("X2").check(sample(q=q))] == ["P13"]
+        torque = np.zeros(4)
+        torque[j] = -1.01 * CAP[j]
+        (v,) = monitor("X2").check(sample(torque=torque))
+        assert (v.property, v.message.split()[0]) == ("P13", f"J{j + 1}")
+        torque[j] = 0.99 * CAP[j]
+        assert monitor("X2").check(sample(torque=torque)) == []
