@@ -85,7 +85,15 @@ def apply(m: catalogue.Mutation, tree: Path) -> None:
     p = tree / m.get("file")
     text = p.read_text(encoding="utf-8")
     assert text.count(m.get("find")) == 1, m.where()
-    p.write_text(text.replace(m.get("find"), m.get("replace")), encoding="utf-8")
+    text = text.replace(m.get("find"), m.get("replace"))
+    if p.suffix == ".py":
+        # a mutation that does not compile would "fail" every test that imports it
+        try:
+            compile(text, str(p), "exec")
+        except SyntaxError as exc:
+            pytest.fail(f"{m.where()}: the mutated {m.get('file')} does not compile: {exc}",
+                        pytrace=False)
+    p.write_text(text, encoding="utf-8")
     os.utime(p)                       # newer than any object built from it
 
 
@@ -184,10 +192,16 @@ def test_a_surviving_mutation_is_reported(tmp_path):
     r = run_tests(tree, [node])
     assert (r["failed"], r["passed"]) == (0, 1), r
     broken = catalogue.Mutation(Path("x.yaml"), 0, {
-        "file": "robobk/safety.py", "find": "# a comment changes nothing", "replace": "def ("})
+        "file": "robobk/safety.py", "find": "# a comment changes nothing",
+        "replace": "raise ImportError('mutated')"})
     apply(broken, tree)
     r = run_tests(tree, [node])
     assert r["failed"] == 0 and r["errors"] >= 1 and r["passed"] == 0, r
+    # a mutation that is not Python is refused before any test runs
+    with pytest.raises(pytest.fail.Exception, match="does not compile"):
+        apply(catalogue.Mutation(Path("x.yaml"), 0, {
+            "file": "robobk/safety.py", "find": "raise ImportError('mutated')",
+            "replace": "def ("}), tree)
 
 
 # ------------------------------------------------------------------ one case per mutation

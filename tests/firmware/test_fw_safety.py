@@ -140,6 +140,25 @@ def test_reset_leaves_position_unknown_until_homed(sim, ready):
     assert link.command(Command.STATUS)["homed"] == 0x0F
 
 
+def test_disable_leaves_position_unknown_until_homed(sim, ready):
+    """Unpowered, a joint can be turned by hand or by gravity: after DISABLE no MOVE is
+    accepted until the joints are homed again (safety case H4)."""
+    from .fil_helpers import configure_fast, home_all
+
+    link = ready
+    link.command(Command.MOVE, 200, 200, 200, 200, 0)
+    link.wait_event(Event.MOVE_DONE, timeout=10)
+    assert link.command(Command.STATUS)["homed"] == 0x0F
+    link.command(Command.DISABLE)
+    st = link.command(Command.STATUS)
+    assert st["homed"] == 0 and st["state"] == State.DISABLED and not sim.status().enabled
+    link.command(Command.ENABLE)
+    assert link.command(Command.MOVE, 10, 10, 10, 10, 0, check=False)["error"] == Error.NOT_HOMED
+    configure_fast(link)
+    home_all(link)
+    assert link.command(Command.STATUS)["homed"] == 0x0F
+
+
 def test_abort_press_is_reported_even_during_another_alarm(sim, ready):
     link = ready
     link.command(Command.ESTOP)

@@ -50,7 +50,8 @@ class Mutation:
         return self.raw.get(key) if isinstance(self.raw, dict) else None
 
     def where(self) -> str:
-        return f"{self.source.relative_to(ROOT)}, mutation {self.index} ({self.id})"
+        src = self.source.relative_to(ROOT) if self.source.is_relative_to(ROOT) else self.source
+        return f"{src}, mutation {self.index} ({self.id})"
 
 
 def files(directory: Path = DIR) -> list[Path]:

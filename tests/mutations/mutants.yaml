@@ -30,3 +30,87 @@ mutations:
       if not np.all(self.arm.within_limits(q[[0, -1]])):
     kills:
       - tests/robobk/test_serial_plant_moves.py::test_every_knot_of_a_move_is_held_to_the_joint_limits
+
+  - id: panel-origin-ignores-the-port
+    mechanism: the panel's origin check compares host names only, so another port of this machine (another site) may post to it
+    file: robobk/panel/security.py
+    find: |
+      if origin not in (f"http://{host}", f"https://{host}"):
+    replace: |
+      if origin.rsplit(":", 1)[0] not in (f"http://{host.rsplit(':', 1)[0]}", f"https://{host.rsplit(':', 1)[0]}"):
+    kills:
+      - tests/robobk/panel/test_panel_security.py::test_an_origin_on_another_port_of_this_machine_is_not_the_panel
+
+  - id: face-mesh-score-does-not-gate-a-box
+    mechanism: a BlazeFace box is a detection whatever the face mesh scores its crop
+    file: robobk/vision/face.py
+    find: "                if mscore < self.p.min_mesh_score:\n                    continue\n"
+    replace: ""
+    kills:
+      - tests/robobk/test_vision_detect.py::test_a_low_face_mesh_score_is_no_detection
+
+  - id: face-mesh-score-does-not-gate-the-tracked-crop
+    mechanism: the tracked crop of the last frame is a detection whatever the face mesh scores it
+    file: robobk/vision/face.py
+    find: |
+      if score >= self.p.min_mesh_score:
+    replace: |
+      if score >= 0.0:
+    kills:
+      - tests/robobk/test_vision_detect.py::test_a_low_face_mesh_score_is_no_detection
+
+  - id: frame-length-byte-unchecked
+    mechanism: the host's frame decoder no longer compares the frame's length byte with its decoded length
+    file: robobk/hardware/frames.py
+    find: "MAX_FRAME \\\n                    or frame[0] != len(frame) - FRAME_OVERHEAD:"
+    replace: "MAX_FRAME:"
+    kills:
+      - tests/robobk/test_hardware_frames.py::test_a_frame_whose_length_byte_disagrees_is_refused_though_its_crc_holds
+
+  - id: sim-campaign-estop-pulse-unbounded
+    mechanism: the simulated firmware's campaign never finds a step pulse too late after an e-stop press
+    file: robobk/campaign/sim_faults.py
+    find: |
+      if lat > PULSE_BOUND_S:
+    replace: |
+      if lat > 1000 * PULSE_BOUND_S:
+    kills:
+      - tests/safety/test_sim_faults_checks.py::test_a_step_pulse_after_the_bound_of_an_estop_press_is_a_violation
+
+  - id: sim-campaign-watchdog-unchecked
+    mechanism: the simulated firmware's campaign no longer checks the drivers and the pulses after a host hang
+    file: robobk/campaign/sim_faults.py
+    find: |
+      self._check_watchdog()
+    replace: |
+      pass
+    kills:
+      - tests/safety/test_sim_faults_checks.py::test_a_host_hang_the_watchdog_did_not_stop_is_a_violation
+
+  - id: sim-campaign-drops-the-firmware-findings
+    mechanism: the campaign runner leaves the firmware-side layer's violations out of a scenario's result
+    file: robobk/campaign/runner.py
+    find: "        violations += layer.violations\n"
+    replace: ""
+    kills:
+      - tests/safety/test_sim_faults_checks.py::test_the_firmware_sides_violations_join_the_scenarios_result
+
+  - id: run-p12-on-the-twins-mouth
+    mechanism: on a real arm (robobk run) the twin judges P12 against its simulated person's mouth, not the detected one
+    file: robobk/commands/run.py
+    find: |
+      twin.mouth_source = lambda: meal.mouth     # P12 on the twin: the detected mouth
+    replace: |
+      pass
+    kills:
+      - tests/robobk/test_run_twin.py::test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth
+
+  - id: firmware-disable-keeps-homed
+    mechanism: the firmware's DISABLE keeps the homed mask, so a MOVE is accepted after the joints were unpowered
+    file: firmware/robobk/src/command.cpp
+    find: |
+      homed_mask = 0;   /* unpowered joints can be moved by hand or gravity */
+    replace: |
+      /* unpowered joints can be moved by hand or gravity */
+    kills:
+      - tests/firmware/test_fw_safety.py::test_disable_leaves_position_unknown_until_homed

@@ -118,3 +118,26 @@ def test_codes_this_host_does_not_know_are_kept_not_crashed_on():
     nak = decode_message(3, bytes([Reply.NAK, Command.MOVE, 200]))
     assert nak == Nak(3, Command.MOVE, 200)
     assert enum_name(Alarm, 153) == "UNKNOWN_153" and enum_name(Alarm, 1) == "ESTOP_PIN"
+
+
+def _sealed(body: bytes) -> bytes:
+    """``body`` (len, seq, payload) with a CRC that matches it, framed: only the length byte
+    can tell such a frame is wrong."""
+    from cobs import cobs
+
+    c = crc16(body)
+    return bytes([DELIMITER]) + cobs.encode(body + bytes([c >> 8, c & 0xFF])) + bytes([DELIMITER])
+
+
+@pytest.mark.parametrize("delta", [-3, -1, 1, 4, 200])
+def test_a_frame_whose_length_byte_disagrees_is_refused_though_its_crc_holds(delta):
+    payload = bytes([Command.MOVE]) + bytes(range(1, 19))
+    good = _sealed(bytes([len(payload), 9]) + payload)
+    assert list(FrameDecoder().feed(good)) == [(9, payload)]
+    dec = FrameDecoder()
+    bad = _sealed(bytes([(len(payload) + delta) % 256, 9]) + payload)
+    assert list(dec.feed(bad)) == []
+    assert (dec.frame_errors, dec.crc_errors) == (1, 0)
+    # the decoder goes on: the next good frame is read
+    assert list(dec.feed(good)) == [(9, payload)]
+

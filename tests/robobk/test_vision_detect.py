@@ -135,3 +135,21 @@ def test_an_external_camera_that_stops_is_the_fault_camera_lost(tmp_path):
     assert seen[:3] == [pytest.approx(0.0), pytest.approx(0.1), pytest.approx(0.2)]
     assert seen[-1] == pytest.approx(0.2)              # the last frame stays, restamped never
     assert plant.drives_enabled                         # everything else is the plant's
+
+
+def test_a_low_face_mesh_score_is_no_detection(monkeypatch):
+    """BlazeFace boxes the astronaut, but when the face mesh scores the crop below
+    ``min_mesh_score`` (it does not see a face there) nothing is detected: not from a box,
+    and not from the tracked crop of the frame before."""
+    img = cv2.cvtColor(cv2.imread(str(SKDATA / "astronaut.png")), cv2.COLOR_BGR2RGB)
+    det = MeshFaceDetector()
+    (face,) = det.detect(img)                          # a real face: found, and tracked
+    assert face.confidence >= det.p.min_mesh_score and det._last_roi is not None
+    real = MeshFaceDetector._mesh_at
+    monkeypatch.setattr(MeshFaceDetector, "_mesh_at",
+                        lambda self, *a: (real(self, *a)[0], 0.9 * self.p.min_mesh_score))
+    assert det.detect(img) == []                       # the tracked crop, then every box
+    assert det._last_roi is None
+    det.reset()
+    assert det.detect(img) == []
+    assert len(det._boxes(img)) >= 1                   # BlazeFace alone still boxes it

@@ -1,0 +1,64 @@
+"""``robobk run`` on a real arm: its Drake twin judges P12 against the mouth the camera
+detected, not the twin's simulated person (who is not the one in front of the arm).
+
+The serial port is a stand-in that forwards to the twin, and the supervisor's run is
+replaced by the check itself: the command is wired up exactly as on the arm."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robobk import meal as meal_mod
+from robobk.cli import main
+from robobk.plants import serial as serial_mod
+from robobk.supervisor import Supervisor
+
+
+class StandInArm:
+    """The SerialPlant of a real arm, reduced to forwarding to its twin."""
+
+    made: list = []
+
+    def __init__(self, port, options=None, twin=None, arm=None):
+        self.port, self.twin = port, twin
+        StandInArm.made.append(self)
+        self.link = type("Link", (), {"stats": {}})()
+
+    def __getattr__(self, name):
+        return getattr(self.__dict__["twin"], name)
+
+    def snapshot(self):
+        return {"port": self.port}
+
+    def close(self):
+        pass
+
+
+def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatch, capsys):
+    seen = {}
+    real_assemble = meal_mod.assemble
+
+    def assemble(*args, **kwargs):
+        seen["asm"] = a = real_assemble(*args, **kwargs)
+        return a
+
+    def run(sup, until, max_time, **kwargs):
+        twin, meal = StandInArm.made[-1].twin, seen["asm"].meal
+        twin.advance(0.1)
+        seen["before"] = [e.data["property"] for e in twin.events() if e.name == "safety_violation"]
+        # the camera places the mouth 5 mm from the spoon: the real person is right there,
+        # while the twin's simulated one has left the view
+        meal.mouth = np.asarray(twin.spoon_W) + [0.005, 0.0, 0.0]
+        twin.advance(0.1)
+        seen["after"] = [e.data["property"] for e in twin.events() if e.name == "safety_violation"]
+        return False
+
+    monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
+    monkeypatch.setattr(meal_mod, "assemble", assemble)
+    monkeypatch.setattr(Supervisor, "run", run)
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--no-camera", "--json"])
+    err = capsys.readouterr().err
+    assert code == 1, err                                 # the stand-in run did not finish
+    assert StandInArm.made[-1].twin is not None
+    assert "P12" not in seen["before"]
+    assert "P12" in seen["after"], seen
