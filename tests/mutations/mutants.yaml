@@ -114,3 +114,54 @@ mutations:
       /* unpowered joints can be moved by hand or gravity */
     kills:
       - tests/firmware/test_fw_safety.py::test_disable_leaves_position_unknown_until_homed
+
+  # one mutation per hazard of docs/safety-case.md at least (its "Mutations" field)
+  - id: p12-keep-out-halved
+    mechanism: P12's keep-out sphere around the mouth shrinks to half its radius (H1)
+    file: robobk/safety.py
+    find: |
+      if not d >= L.keepout_m:
+    replace: |
+      if not d >= L.keepout_m / 2:
+    kills:
+      - tests/safety/test_safety_properties.py::test_p12_speed_near_the_face_and_the_keep_out_sphere
+
+  - id: p12-speed-limit-doubled
+    mechanism: P12 lets the spoon move at twice the near-face speed limit (H2)
+    file: robobk/safety.py
+    find: |
+      if not speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
+    replace: |
+      if not speed <= 2 * L.max_speed_near_face_mps + L.speed_tol_mps:
+    kills:
+      - tests/safety/test_safety_properties.py::test_p12_speed_near_the_face_and_the_keep_out_sphere
+
+  - id: p10-bound-doubled
+    mechanism: P10 allows the drives on in the emergency stop for twice its bound (H6)
+    file: robobk/safety.py
+    find: |
+      if self.place == L.estop_place and s.t - self._place_since >= L.estop_bound_s:
+    replace: |
+      if self.place == L.estop_place and s.t - self._place_since >= 2 * L.estop_bound_s:
+    kills:
+      - tests/safety/test_safety_properties.py::test_p10_drives_must_be_off_in_x8_after_the_bound
+
+  - id: u8-waits-in-the-queue
+    mechanism: the e-stop event waits behind the queued events instead of pre-empting them (H8)
+    file: robobk/supervisor/queue.py
+    find: |
+      (self._urgent if signal in self.urgent else self._normal).append(ev)
+    replace: |
+      self._normal.append(ev)
+    kills:
+      - tests/robobk/test_supervisor.py::test_u8_pre_empts_everything_queued
+
+  - id: firmware-watchdog-at-twice-its-timeout
+    mechanism: the firmware's watchdog halts the step ISR only after twice RBK_WATCHDOG_MS of silence (H5)
+    file: firmware/robobk/src/safety.cpp
+    find: |
+      now - last_frame_ms > RBK_WATCHDOG_MS)
+    replace: |
+      now - last_frame_ms > 2 * RBK_WATCHDOG_MS)
+    kills:
+      - tests/firmware/test_fw_safety.py::test_watchdog_fires_when_the_host_goes_silent

@@ -10,6 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
+from .. import mutations as catalogue
+
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "safety-case.md"
 
@@ -25,7 +27,7 @@ HAZARDS = {
     "H8": ("cannot stop",),
     "H9": ("unauthorised client",),
 }
-FIELDS = ("Net property", "Runtime check", "Firmware mechanism", "Tests", "Re-run")
+FIELDS = ("Net property", "Runtime check", "Firmware mechanism", "Tests", "Re-run", "Mutations")
 
 
 def sections():
@@ -93,3 +95,21 @@ def test_named_properties_and_sources_are_the_projects(hid):
         assert f"P{p}" in (ROOT / "robobk" / "safety.py").read_text()
     for path in re.findall(r"`((?:firmware|robobk)/[\w/.]+\.(?:cpp|py))`", " ".join(f.values())):
         assert (ROOT / path).is_file(), f"{hid}: {path} does not exist"
+
+
+@pytest.mark.parametrize("hid", sorted(HAZARDS))
+def test_each_hazard_names_a_mutation_one_of_its_tests_kills(hid):
+    """The hazard's tests test the hazard: a mutation of its mechanism (tests/mutations/*.yaml)
+    names one of them among the tests that must fail, and the mutation check
+    (tests/test_mutations.py) applies it and requires that failure."""
+    f = fields(sections()[hid][1])
+    named = {f"{p}::{n}" for p, n in re.findall(r"`(tests/[\w/]+\.py)::(\w+)`", f["Tests"])}
+    ids = re.findall(r"`([a-z0-9]+(?:-[a-z0-9]+)*)`", f["Mutations"])
+    assert ids, f"{hid}: no mutation id named"
+    known = catalogue.by_id()
+    for i in ids:
+        assert i in known, f"{hid}: mutation {i!r} is not in tests/mutations/*.yaml"
+        assert catalogue.problems(known[i]) == [], catalogue.problems(known[i])
+        kills = {k.split("[")[0] for k in known[i].get("kills")}
+        assert kills & named, f"{hid}: mutation {i!r} is killed by {sorted(kills)}, none of " \
+            "the hazard's tests"
