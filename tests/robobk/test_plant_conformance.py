@@ -65,7 +65,9 @@ def _q(plant):
 
 
 def test_is_a_plant_with_four_joints_and_drives_on(plant):
-    assert isinstance(plant, Plant) and plant.n_joints == 4
+    from .plant_protocol import protocol_mismatches
+
+    assert isinstance(plant, Plant) and protocol_mismatches(plant) == []
     st = plant.joint_state()
     assert len(st.q) == len(st.qd) == 4 and st.drives_enabled and plant.drives_enabled
     json.dumps(plant.snapshot())                      # the log takes it as it is

@@ -259,7 +259,26 @@ def test_a_plant_fault_stops_the_robot_before_an_action_reacts_to_the_same_step(
 
 
 def test_the_ideal_plant_meets_the_protocol():
-    assert isinstance(IdealPlant(), Plant)
+    from .plant_protocol import protocol_mismatches
+
+    plant = IdealPlant()
+    assert isinstance(plant, Plant) and protocol_mismatches(plant) == []
+
+    # the check can fail: each of these passes isinstance, and none is a plant
+    class NoTag(IdealPlant):
+        def move(self, trajectory):             # the supervisor passes tag=
+            return super().move(trajectory)
+
+    class PlainDrives(IdealPlant):
+        drives_enabled = True                   # not a property: never changes
+
+    class TwoArgs(IdealPlant):
+        def advance(self, dt, substeps):        # the supervisor passes dt only
+            return super().advance(dt)
+
+    for bad, what in ((NoTag, "move"), (PlainDrives, "drives_enabled"), (TwoArgs, "advance")):
+        found = protocol_mismatches(bad())
+        assert isinstance(bad(), Plant) and [m.split("(")[0].split()[0] for m in found] == [what]
 
 
 # ---------------------------------------------------------------- invariant check at run time
