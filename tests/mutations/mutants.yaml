@@ -165,3 +165,11 @@ mutations:
       now - last_frame_ms > 2 * RBK_WATCHDOG_MS)
     kills:
       - tests/firmware/test_fw_safety.py::test_watchdog_fires_when_the_host_goes_silent
+
+  - id: refused-input-exits-1
+    mechanism: a refused input ends with exit 1 ("a property fails") instead of 2 (bad input)
+    file: robobk/cli.py
+    find: "        print(f\"{name}: error: {_one_line(exc)}\", file=sys.stderr)\n        return EXIT_BAD_INPUT\n"
+    replace: "        print(f\"{name}: error: {_one_line(exc)}\", file=sys.stderr)\n        return 1\n"
+    kills:
+      - tests/robobk/test_hostile_corpus.py::test_an_unsafe_supervisor_file_is_refused_before_the_port
