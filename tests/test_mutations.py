@@ -49,7 +49,10 @@ def repo_files(root: Path = ROOT) -> list[str]:
     out = []
     for d, dirs, names in os.walk(root):
         dirs[:] = [x for x in dirs if x not in SKIP_DIRS and not x.endswith(".egg-info")]
-        out += [os.path.relpath(os.path.join(d, n), root) for n in names if not n.endswith(".pyc")]
+        links = [x for x in dirs if os.path.islink(os.path.join(d, x))]   # robobk/models
+        dirs[:] = [x for x in dirs if x not in links]
+        out += [os.path.relpath(os.path.join(d, n), root) for n in names + links
+                if not n.endswith(".pyc")]
     return sorted(out)
 
 
@@ -177,6 +180,9 @@ def test_a_copy_runs_its_own_code(tmp_path):
     for f in r.stdout.split():
         assert Path(f).resolve().is_relative_to(tree.resolve()), r.stdout
     assert (tree / "robobk" / "models").is_symlink()
+    # without git (the copy has none) the walk finds the same files
+    assert not (tree / ".git").exists()
+    assert set(repo_files(tree)) == {n for n in repo_files() if os.path.lexists(ROOT / n)}
     assert (tree / "tests" / "mutations").is_dir() and (tree / "Makefile").is_file()
 
 
