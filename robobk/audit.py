@@ -49,7 +49,7 @@ import numpy as np
 from .errors import DataFileError
 from .safety import SafetyLimits, SafetyMonitor, Sample
 
-__all__ = ["TrajectoryRecorder", "audit", "COLUMNS", "BATCH", "AUDITED_KEYS"]
+__all__ = ["TrajectoryRecorder", "audit", "verdict", "COLUMNS", "BATCH", "AUDITED_KEYS"]
 
 COLUMNS = ("t", "q1", "q2", "q3", "q4", "qd1", "qd2", "qd3", "qd4", "drives_enabled",
            "spoon_x", "spoon_y", "spoon_z", "spoon_speed", "pitch", "mouth_x", "mouth_y", "mouth_z",
@@ -178,8 +178,9 @@ def audit(records) -> dict:
 
     Returns ``{"samples", "summary", "run_summary", "same_as_run", "differences"}``;
     ``run_summary`` is the log's ``safety`` record (``None`` if the log has
-    none, e.g. a run that crashed), ``same_as_run`` whether every figure of
-    :data:`AUDITED_KEYS` is equal.
+    none, e.g. a run that crashed), ``same_as_run`` whether the :func:`verdict`
+    and every figure of :data:`AUDITED_KEYS` are equal (``differences`` names
+    those that are not).
 
     Raises
     ------
@@ -211,6 +212,20 @@ def audit(records) -> dict:
         n += 1
     mine = mon.summary()
     run = next((r.get("summary") for r in records if r.get("kind") == "safety"), None)
+    if run is not None and not isinstance(run, dict):
+        _fail("safety record", "a summary object", type(run).__name__)
     diffs = [] if run is None else [k for k in AUDITED_KEYS if run.get(k) != mine.get(k)]
-    return {"samples": n, "summary": mine, "run_summary": run,
+    if run is not None and verdict(run) != verdict(mine):
+        diffs.insert(0, "verdict")
+    return {"samples": n, "summary": mine, "run_summary": run, "verdict": verdict(mine),
+            "run_verdict": None if run is None else verdict(run),
             "same_as_run": run is not None and not diffs, "differences": diffs}
+
+
+def verdict(summary: dict) -> str:
+    """``pass``, or ``fail:`` and the properties violated (P10-P13), of a safety summary."""
+    vs = summary.get("violations")
+    if not isinstance(vs, list) or any(not isinstance(v, dict) for v in vs):
+        return "unreadable"
+    props = sorted({str(v.get("property")) for v in vs})
+    return "pass" if not props else "fail: " + ", ".join(props)

@@ -12,3 +12,12 @@ settings.register_profile(
     print_blob=True,
 )
 settings.load_profile("robobk")
+
+# Every log is keyed with the installation's log key (docs/supervisor-log.md): the suite keys
+# its logs with a key of its own, created on first use in a temporary directory (inherited by
+# every process it starts), never the one in the home directory.
+import os  # noqa: E402
+import tempfile  # noqa: E402
+
+os.environ["ROBOBK_LOG_KEY"] = os.path.join(tempfile.mkdtemp(prefix="robobk-test-logkey-"),
+                                            "log.key")

@@ -1,22 +1,24 @@
-"""``robobk replay LOG``: check a supervisor log's hash chain, then re-run or audit it.
+"""``robobk replay LOG``: check a supervisor log's keyed chain, then re-run or audit it.
 
-First the log's hash chain is checked: the first record altered, removed,
-reordered or appended is named, and whether the log ended with its end
-record.  Then, by default, the logged events are fed to a fresh supervisor on
+First the log's chain is checked under this installation's log key: the
+first record altered, removed, reordered or appended is named, and whether
+the log ended with its end record.  Then, by default, the logged events are fed to a fresh supervisor on
 the same net (the net file's SHA-256 must match the log's).  With ``--rerun``
 the whole simulated meal the log's start record describes (bites, scenario,
 person, seed, camera, net, configuration) is run again, and its firings (transition,
 event, source, plant time) must equal the log's, record for record (a campaign
 scenario on the simulated firmware: the plant times within
-:data:`SIM_RERUN_TOLERANCE_S`).  With
+:data:`SIM_RERUN_TOLERANCE_S`), and so must the violations it records.  With
 ``--audit`` the runtime safety properties P10–P13 and the safety figures are
 recomputed from the trajectory the log records, and compared with the run's
 own summary.
 
-Exit status 0: intact, ended cleanly, same firings (or same audit); 1: the
-chain is broken, the log did not end cleanly, or the outcomes differ (the
-first difference is printed); 2: the log or a file it names is missing or
-malformed.
+Exit status 0: intact, authenticated, ended cleanly, same firings (or same
+audit) and no violation; 1: the chain is broken, sealed with
+another key or with none (``robobk-log/2``), the log did not end cleanly, the
+outcomes differ (the first difference is printed), or the rerun or the
+audit confirms the log's violations; 2: the log, the log key or a file the log names is
+missing or malformed.
 """
 
 from __future__ import annotations
@@ -52,6 +54,45 @@ def _firings(records):
 #: firmware at slightly different simulated cycles from run to run (homing alone varied by up
 #: to 23 ms); the transitions, events and sources must still be the same, in the same order
 SIM_RERUN_TOLERANCE_S = 0.1
+
+
+def _violations(records) -> list[dict]:
+    """The violations a log records: its campaign verdict, else its safety monitor's summary."""
+    for kind, get in (("campaign", lambda r: r.get("violations")),
+                      ("safety", lambda r: (r.get("summary") or {}).get("violations"))):
+        rec = next((r for r in records if r.get("kind") == kind), None)
+        if rec is not None:
+            found = get(rec)
+            return [v for v in found if isinstance(v, dict)] if isinstance(found, list) else []
+    return []
+
+
+def _vkey(v: dict) -> tuple:
+    return (v.get("check", v.get("property")), v.get("t"))
+
+
+def same_violations(a, b, tol: float) -> bool:
+    """Whether two lists of violations name the same checks in the same order, at the same
+    plant times (within ``tol``)."""
+    ka, kb = [_vkey(v) for v in a], [_vkey(v) for v in b]
+    if len(ka) != len(kb):
+        return False
+    for (ca, ta), (cb, tb) in zip(ka, kb):
+        if ca != cb:
+            return False
+        if isinstance(ta, (int, float)) and isinstance(tb, (int, float)):
+            if abs(ta - tb) > tol + 1e-9:
+                return False
+        elif ta != tb:
+            return False
+    return True
+
+
+def _vtext(vs) -> str:
+    if not vs:
+        return "none"
+    return ", ".join(f"{c} at t={t}" for c, t in (_vkey(v) for v in vs[:5])) + \
+        (f" and {len(vs) - 5} more" if len(vs) > 5 else "")
 
 
 def rerun_tolerance_s(records) -> float:
@@ -105,33 +146,45 @@ def run(args) -> int:
                      if x[:3] != y[:3] or abs(x[3] - y[3]) > tol + 1e-9), None)
         if diff is None and len(a) != len(b):
             diff = min(len(a), len(b))
-        ok = diff is None
+        va, vb = _violations(records), _violations(again)
+        same_v = same_violations(va, vb, tol)
+        ok = diff is None and same_v and not vb
         out = {"ok": ok, "mode": "rerun", "firings": len(a), "rerun_firings": len(b),
+               "violations": va, "rerun_violations": vb, "same_violations": same_v,
                "time_tolerance_s": tol,
                "max_time_difference_s": round(max((abs(x[3] - y[3]) for x, y in zip(a, b)),
                                                   default=0.0), 6)}
-        if not ok:
+        if diff is not None:
             out["first_difference"] = {"index": diff, "log": a[diff] if diff < len(a) else None,
                                        "rerun": b[diff] if diff < len(b) else None}
         times = "times" if tol == 0 else f"times within {tol:g} s (the simulated firmware)"
-        msg = (f"rerun ok: {len(a)} firings, same transitions, events and {times}" if ok else
-               f"rerun differs at firing {diff}: log {out['first_difference']['log']}, "
-               f"rerun {out['first_difference']['rerun']}")
+        if diff is not None:
+            msg = (f"rerun differs at firing {diff}: log {out['first_difference']['log']}, "
+                   f"rerun {out['first_difference']['rerun']}")
+        elif not same_v:
+            msg = (f"rerun differs in its violations: the log records {_vtext(va)}, the rerun "
+                   f"found {_vtext(vb)}")
+        elif vb:
+            msg = (f"rerun reproduces the failure: {len(a)} firings, same transitions, events "
+                   f"and {times}, and the same violations: {_vtext(vb)}")
+        else:
+            msg = (f"rerun ok: {len(a)} firings, same transitions, events and {times}; "
+                   f"no violation")
     elif args.audit:
         from ..audit import audit
 
         res = audit(records)
         s = res["summary"]
-        ok = res["same_as_run"]
-        verdict = "pass" if not s["violations"] else "fail: " + ", ".join(
-            sorted({v["property"] for v in s["violations"]}))
+        verdict = res["verdict"]
+        ok = res["same_as_run"] and verdict == "pass"   # a confirmed failure is still a failure
         out = {"ok": ok, "mode": "audit", **res}
         msg = (f"audit of {res['samples']} samples: P10-P13 {verdict}; min mouth distance "
                f"{s['min_mouth_distance_m']} m, peak speed near the face "
                f"{s['peak_speed_near_face_mps']} m/s, peak torque ratio {s['peak_torque_ratio']}")
-        msg += ("; same as the run's summary" if ok else
+        msg += ("; same as the run's summary" if res["same_as_run"] else
                 "; the log has no safety summary to compare with" if res["run_summary"] is None else
-                f"; DIFFERS from the run's summary in {', '.join(res['differences'])}")
+                f"; DIFFERS from the run's summary (verdict {res['run_verdict']}) in "
+                f"{', '.join(res['differences'])}")
     else:
         net = net_for_log(records, args.log, args.net)
         res = replay_events(records, net)
@@ -139,9 +192,10 @@ def run(args) -> int:
         out = {"ok": ok, "mode": "events", "events": res.events, "fired": res.fired,
                "mismatches": res.mismatches[:10]}
         msg = res.describe()
-    out["chain"] = {"records": chain.records, "ended_cleanly": chain.ended_cleanly, "head": chain.head}
+    out["chain"] = {"records": chain.records, "ended_cleanly": chain.ended_cleanly, "head": chain.head,
+                    "authenticated": chain.authenticated, "key_id": chain.key_id}
     msg = f"{chain.describe()}\n{msg}"
-    ok = ok and chain.ended_cleanly
+    ok = ok and chain.ended_cleanly and chain.authenticated
     out["ok"] = ok
     _print(args, out, msg, ok)
     return 0 if ok else 1

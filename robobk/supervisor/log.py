@@ -29,19 +29,24 @@ One JSON object per line.  Every record carries ``seq`` (record number),
 The file is written once, never appended to (an existing file is refused),
 and flushed after every record, so a crash leaves every record written before it.
 
-A hash chain (format ``robobk-log/2``)
+A keyed chain (format ``robobk-log/3``)
 ---------------------------------------
-Every line ends with ``"h"``, the SHA-256 (hex) of the previous record's
-``h`` followed by the line's own bytes up to that key (the JSON object
-without ``h``); the first record chains from :data:`GENESIS`.  Changing,
-removing, reordering or appending a record breaks the chain at that record;
-:func:`verify_chain` names it, and says whether the log ended with its
-``end`` record.  ``docs/supervisor-log.md`` documents the format.
+Every line ends with ``"h"``, the HMAC-SHA256 (hex) under the installation's
+log key (:mod:`robobk.supervisor.logkey`) of the previous record's ``h``
+followed by the line's own bytes up to that key (the JSON object without
+``h``); the first record chains from :data:`GENESIS` and names the key by its
+id (``key_id``).  Changing, removing, reordering or appending a record breaks
+the chain at that record, and without the key nobody can recompute it;
+:func:`verify_chain` names the record, and says whether the log ended with its
+``end`` record.  A ``robobk-log/2`` log (a SHA-256 chain, no key) is still
+checked, but is never authenticated.  ``docs/supervisor-log.md`` documents
+the format and the key.
 """
 
 from __future__ import annotations
 
 import hashlib
+import hmac
 import json
 import re
 import time
@@ -57,44 +62,68 @@ from petri.errors import NetFileError
 from petri.yamlio import type_name
 
 from ..errors import DataFileError
+from . import logkey
 
 __all__ = ["JsonlLog", "MemoryLog", "read_log", "verify_chain", "ChainCheck", "seal", "dump_log",
-           "LOG_FORMAT", "GENESIS"]
+           "LOG_FORMAT", "UNKEYED_FORMAT", "GENESIS"]
 
-LOG_FORMAT = "robobk-log/2"
+LOG_FORMAT = "robobk-log/3"
+#: The format before the chain had a key (read, never authenticated).
+UNKEYED_FORMAT = "robobk-log/2"
 #: The ``h`` the first record chains from.
 GENESIS = hashlib.sha256(LOG_FORMAT.encode("ascii")).hexdigest()
+_GENESIS_UNKEYED = hashlib.sha256(UNKEYED_FORMAT.encode("ascii")).hexdigest()
 _SEAL = re.compile(rb',"h":"([0-9a-f]{64})"\}\s*$')
+_KEY_ID = re.compile(rb'"key_id":"([0-9a-f]{16})"')
 
 
-def seal(body: str, prev: str) -> tuple[str, str]:
-    """The line for ``body`` (compact JSON of one object) chained after ``prev``; and its ``h``."""
-    h = hashlib.sha256(prev.encode("ascii") + body.encode("utf-8")).hexdigest()
+def _mac(key: bytes, prev: str, body: bytes) -> str:
+    """A record's ``h``: HMAC-SHA256 under ``key`` of the previous ``h`` and the record's bytes."""
+    return hmac.new(key, prev.encode("ascii") + body, hashlib.sha256).hexdigest()
+
+
+def _sha(prev: str, body: bytes) -> str:
+    """A ``robobk-log/2`` record's ``h`` (no key)."""
+    return hashlib.sha256(prev.encode("ascii") + body).hexdigest()
+
+
+def seal(body: str, prev: str, key: bytes) -> tuple[str, str]:
+    """The line for ``body`` (compact JSON of one object) chained after ``prev`` under
+    ``key``; and its ``h``."""
+    h = _mac(key, prev, body.encode("utf-8"))
     return body[:-1] + f',"h":"{h}"}}', h
 
 
-def dump_log(records, path) -> str:
+def _header(key: bytes) -> dict:
+    return {"format": LOG_FORMAT, "key_id": logkey.key_id(key)}
+
+
+def dump_log(records, path, key: bytes | None = None) -> str:
     """Write ``records`` (dicts, e.g. a :class:`MemoryLog`'s) as a chained log file; returns the head.
 
-    The chain proves order and integrity, not authorship: whoever can write
-    the file can re-seal it.  Keep the head (printed by ``robobk replay``)
-    elsewhere to make a re-sealed log evident.
+    The chain is keyed with ``key`` (default: the installation's, created if
+    missing); the first record gets the format and the key's id.  Only a holder
+    of the key can write a log that :func:`verify_chain` accepts under it.
     """
+    key = logkey.load_key(create=True) if key is None else key
     prev, lines = GENESIS, []
-    for r in records:
-        body = json.dumps({k: v for k, v in r.items() if k != "h"}, separators=(",", ":"),
-                          default=_default)
-        line, prev = seal(body, prev)
+    for i, r in enumerate(records):
+        rec = {k: v for k, v in r.items() if k != "h"}
+        if i == 0:
+            rec.update(_header(key))
+        body = json.dumps(rec, separators=(",", ":"), default=_default)
+        line, prev = seal(body, prev, key)
         lines.append(line)
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
     return prev
 
 
 class JsonlLog:
-    """Write hash-chained records to a new JSONL file."""
+    """Write records chained under the installation's log key to a new JSONL file."""
 
-    def __init__(self, path):
+    def __init__(self, path, key: bytes | None = None):
         self.path = self.check_path(path)
+        self._key = logkey.load_key(create=True) if key is None else key
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._f = open(self.path, "w", encoding="utf-8")
         self._seq = 0
@@ -120,10 +149,11 @@ class JsonlLog:
         self._seq += 1
         rec = {"seq": self._seq, "kind": kind, "mono": time.monotonic(), "wall": time.time(), "t": t}
         if self._seq == 1:
-            rec["format"] = LOG_FORMAT
+            rec.update(_header(self._key))
         rec.update(fields)
         rec.pop("h", None)
-        line, self._prev = seal(json.dumps(rec, separators=(",", ":"), default=_default), self._prev)
+        line, self._prev = seal(json.dumps(rec, separators=(",", ":"), default=_default), self._prev,
+                                self._key)
         self.head = self._prev
         self._f.write(line + "\n")
         self._f.flush()
@@ -173,8 +203,9 @@ class ChainCheck:
     ``ok`` is true when every record is intact and in place; otherwise
     ``record`` (1-based line number) names the first one that is not and
     ``problem`` says how.  ``ended_cleanly``: the last record is the ``end``
-    record.  ``head`` is the last record's ``h`` (keep it elsewhere to make
-    truncation evident too).
+    record.  ``head`` is the last record's ``h``.  ``authenticated``: the
+    chain is keyed with this installation's key (``key_id``); a
+    ``robobk-log/2`` log, which has no key, never is.
     """
 
     ok: bool
@@ -183,14 +214,22 @@ class ChainCheck:
     head: str
     record: int | None = None
     problem: str | None = None
+    authenticated: bool = False
+    key_id: str | None = None
 
     def describe(self) -> str:
         if not self.ok:
-            return f"log tampered: record {self.record}: {self.problem}"
+            what = ("log not authenticated" if self.problem.startswith("sealed with another key")
+                    else "log tampered")
+            return f"{what}: record {self.record}: {self.problem}"
         end = ("ended cleanly" if self.ended_cleanly else
                "did NOT end cleanly: no end record (the run stopped early, or records were cut "
                "from the end)")
-        return f"hash chain intact: {self.records} records, {end}"
+        if not self.authenticated:
+            return (f"UNAUTHENTICATED: a {UNKEYED_FORMAT} log, chained without a key, so whoever "
+                    f"could write the file could have edited and re-sealed it; its SHA-256 chain is "
+                    f"intact: {self.records} records, {end}")
+        return f"keyed chain intact (key {self.key_id}): {self.records} records, {end}"
 
 
 def _lines(path) -> list[bytes]:
@@ -201,23 +240,56 @@ def _lines(path) -> list[bytes]:
     return lines
 
 
-def verify_chain(path) -> ChainCheck:
-    """Check the hash chain of a log file, record by record (no JSON is trusted first).
+def verify_chain(path, key: bytes | None = None) -> ChainCheck:
+    """Check the chain of a log file, record by record (no JSON is trusted first).
+
+    A ``robobk-log/3`` log is checked under ``key`` (default: the
+    installation's, :func:`robobk.supervisor.logkey.load_key`); a
+    ``robobk-log/2`` log's SHA-256 chain is checked, and the verdict is not
+    ``authenticated``.  A log whose first record is sealed under neither is
+    *record 1: sealed with another key* when it names a key id other than
+    this installation's (both ids are given), else *record 1: altered*.
 
     Raises
     ------
     DataFileError
-        When the log carries no chain at all (not a ``robobk-log/2`` log).
+        When the log carries no chain at all, or it names a key and this
+        installation has none (or its key file is unusable).
     """
     lines = _lines(path)
     if not lines or not _SEAL.search(lines[0]):
-        raise DataFileError(str(path), "line 1", f"a hash-chained log ({LOG_FORMAT}: every record "
+        raise DataFileError(str(path), "line 1", f"a chained log ({LOG_FORMAT}: every record "
                             'ends with "h")', "a first record without one" if lines else "an empty file")
-    prev, seen = GENESIS, {GENESIS: 0}
+    m = _SEAL.search(lines[0])
+    first, h1 = lines[0][:m.start()] + b"}", m.group(1).decode("ascii")
+    named = _KEY_ID.search(first)
+    named = named.group(1).decode("ascii") if named else None
+    if _sha(_GENESIS_UNKEYED, first) == h1:
+        return _walk(lines, _GENESIS_UNKEYED, _sha, None)
+    if key is None:
+        key = logkey.load_key()
+    if key is None and named is None:      # names no key: a damaged robobk-log/2 record 1
+        return _walk(lines, _GENESIS_UNKEYED, _sha, None)
+    if key is None:
+        raise DataFileError(str(path), "line 1", f"this installation's log key at "
+                            f"{logkey.key_path()} (or {logkey.ENV} naming the key file) to check "
+                            f"the log with", "no key file" + (f"; the log was sealed with key "
+                                                              f"{named}" if named else ""))
+    mine = logkey.key_id(key)
+    check = _walk(lines, GENESIS, lambda prev, body: _mac(key, prev, body), mine)
+    if not check.ok and check.record == 1 and named is not None and named != mine:
+        check.problem = (f"sealed with another key: the log names key {named}, this "
+                         f"installation's key ({logkey.key_path()}) is {mine}; set "
+                         f"{logkey.ENV} to the file of key {named} to check it")
+    return check
+
+
+def _walk(lines, genesis, mac, key_id) -> ChainCheck:
+    prev, seen = genesis, {genesis: 0}
     kinds = []
 
     def broken(i, problem):
-        return ChainCheck(False, len(lines), False, prev, i, problem)
+        return ChainCheck(False, len(lines), False, prev, i, problem, key_id is not None, key_id)
 
     for i, raw in enumerate(lines, 1):
         m = _SEAL.search(raw)
@@ -225,9 +297,8 @@ def verify_chain(path) -> ChainCheck:
             return broken(i, "altered (its chain hash is missing or damaged)")
         body = raw[:m.start()] + b"}"
         h = m.group(1).decode("ascii")
-        if hashlib.sha256(prev.encode("ascii") + body).hexdigest() != h:
-            after = next((k for hk, k in seen.items()
-                          if hashlib.sha256(hk.encode("ascii") + body).hexdigest() == h), None)
+        if mac(prev, body) != h:
+            after = next((k for hk, k in seen.items() if mac(hk, body) == h), None)
             if after is None:
                 seq = re.match(rb'\{"seq":([0-9]{1,19}),', body)
                 n = int(seq.group(1)) if seq else None
@@ -247,7 +318,8 @@ def verify_chain(path) -> ChainCheck:
         kinds.append(kind.group(1) if kind else b"")
         seen[h] = i
         prev = h
-    return ChainCheck(True, len(lines), kinds[-1] == b"end", prev)
+    return ChainCheck(True, len(lines), kinds[-1] == b"end", prev, None, None, key_id is not None,
+                      key_id)
 
 
 def _bounded_int(text: str) -> int:

@@ -15,6 +15,7 @@ from petri.io import load_net
 from robobk.cli import main
 from robobk.plants.ideal import IdealPlant
 from robobk.supervisor import Action, JsonlLog, Supervisor
+from robobk.supervisor import logkey
 from robobk.supervisor.log import GENESIS, dump_log, read_log, seal, verify_chain
 
 NET_FILE = Path(__file__).resolve().parents[2] / "models" / "feeding.net.yaml"
@@ -49,7 +50,7 @@ def replay(capsys, path, *flags):
 
 def test_an_intact_log_replays_and_ended_cleanly(log, capsys):
     code = main(["replay", str(log)])
-    assert code == 0 and "hash chain intact" in capsys.readouterr().out
+    assert code == 0 and "keyed chain intact" in capsys.readouterr().out
     check = verify_chain(log)
     assert check.ok and check.ended_cleanly and check.records == len(read_log(log))
 
@@ -134,7 +135,7 @@ def test_hostile_json_in_a_record_is_bad_input(log, tmp_path, capsys, payload):
     dump_log(recs, p)
     lines = p.read_text().splitlines()
     body = json.dumps(recs[0], separators=(",", ":"))[:-1] + f',"x":{payload}}}'
-    line, _ = seal(body, GENESIS)
+    line, _ = seal(body, GENESIS, logkey.load_key())
     p.write_text(line + "\n")
     code, err = replay(capsys, p)
     assert code == 2 and "Traceback" not in err, err

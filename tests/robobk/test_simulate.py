@@ -162,8 +162,8 @@ def test_an_unsafe_run_fails(tmp_path, capsys):
     assert s["final_place"] == "X8" and s["drives_enabled"] is False
     assert [f["event"] for f in s["faults"]] == ["safety_violation"]
     assert s["faults"][0]["data"]["property"] == "P12"
-    # the log alone gives the same verdict and figures
+    # the log alone gives the same verdict and figures (a confirmed failure: exit 1)
     code, r = audit_of(tmp_path / "run" / "log.jsonl", capsys)
-    assert code == 0 and r["same_as_run"]
+    assert code == 1 and r["same_as_run"] and r["verdict"] == r["run_verdict"] == "fail: P12"
     for k in AUDITED:
         assert r["summary"][k] == s[k], k
