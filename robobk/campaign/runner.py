@@ -217,13 +217,16 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
     finished = sup.run(until, t0 + settings.max_sim_s + plant.offset, on_step=on_step)
     checker(sup)
     violations = checker.violations + (panel.violations if panel is not None else [])
+    if layer is not None:
+        violations += layer.violations
+    # the verdict in the log itself, before its end: a rerun must reproduce it
+    log.write("campaign", sup.now(), violations=violations)
     sup.close()
     mon = twin.monitor.summary()
     extra = {}
     if settings.camera == "pixels":     # how many rendered frames the vision pipeline judged
         extra["frames_seen"] = asm.meal.perception.frames_seen
     if layer is not None:
-        violations += layer.violations
         plant.injected.extend(layer.injected)
         extra = {"pulse_latency_s": max(layer.pulse_latencies, default=None),
                  "frames_dropped": layer.frames_dropped, "link": dict(inner.link.stats)}

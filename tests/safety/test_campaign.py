@@ -89,8 +89,9 @@ def test_a_failing_campaign_is_shrunk_logged_and_replayed(tmp_path, capsys):
     assert f"replay: {fail['replay']}" in captured.err
     log = fail["log"]
     assert main(["replay", log]) == 0
-    assert main(["replay", log, "--rerun"]) == 0
-    assert "rerun ok" in capsys.readouterr().out
+    assert main(["replay", log, "--rerun"]) == 1               # the failure is reproduced
+    err = capsys.readouterr().err
+    assert "rerun reproduces the failure" in err and "P12 at t=" in err
 
 
 def _line_net(extra=()):
