@@ -1,4 +1,4 @@
-"""The supervisor's JSONL log: append-only, hash-chained.
+"""The supervisor's JSONL log: append-only, chained under the installation's key.
 
 One JSON object per line.  Every record carries ``seq`` (record number),
 ``mono`` (``time.monotonic()``), ``wall`` (Unix time), ``t`` (plant time) and
