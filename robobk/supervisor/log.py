@@ -132,7 +132,8 @@ class JsonlLog:
 
     @staticmethod
     def check_path(path) -> Path:
-        """``path`` if a new log can be written there; else :class:`DataFileError` (nothing created)."""
+        """``path`` if a new log can be written there, and the installation's log key, if
+        there is one, is usable; else :class:`DataFileError` (nothing created)."""
         p = Path(path)
         if p.is_dir():
             raise DataFileError(str(p), None, "a log file path", "a directory")
@@ -143,6 +144,7 @@ class JsonlLog:
         parent = next((q for q in p.absolute().parents if q.exists()), None)
         if parent is not None and not parent.is_dir():
             raise DataFileError(str(p), None, "a log file in a directory", f"{parent} is not a directory")
+        logkey.load_key()            # an unusable key file is refused here, before any run
         return p
 
     def write(self, kind: str, t: float, **fields) -> dict:

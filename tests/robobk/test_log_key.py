@@ -111,8 +111,12 @@ def test_the_key_lives_outside_the_log_at_a_documented_place(monkeypatch, tmp_pa
 def test_an_edit_resealed_without_the_key_is_named_by_replay_and_audit(log, tmp_path, capsys):
     lines = lines_of(log)
     bad, at = edited(lines)
+    # an edit replay alone cannot see: the end record says the supervisor halted
+    quiet = lines[:-1] + [lines[-1].replace(b'"halted":false', b'"halted":true')]
+    assert quiet[-1] != lines[-1]
     stranger = os.urandom(32)
     forgeries = {
+        "sha-256 chain, an edit replay cannot see": reseal(quiet, sha_chain),
         "sha-256 chain": reseal(bad, sha_chain),
         "hmac, a key of its own": reseal(
             bad, lambda p, b: hmac.new(stranger, p.encode() + b, hashlib.sha256).hexdigest()),
@@ -169,6 +173,8 @@ def test_a_key_file_others_can_read_or_that_is_no_key_is_refused(log, tmp_path, 
     monkeypatch.setenv(logkey.ENV, str(p))
     code, text = replay(capsys, log)
     assert code == 2 and what in text and str(p) in text and "Traceback" not in text
+    with pytest.raises(DataFileError, match=what):
+        JsonlLog.check_path(tmp_path / "new.jsonl")              # runs check it before the port
     with pytest.raises(DataFileError, match=what):
         JsonlLog(tmp_path / "new.jsonl")                         # nor is a log written with it
     assert not (tmp_path / "new.jsonl").exists()
