@@ -38,7 +38,7 @@ def random_run(path, net_file=NET_FILE, seed=1, n=300):
 
 
 def write_chained(path, records):
-    """A log file of ``records`` with a valid hash chain (as a forger who recomputes it would)."""
+    """A log file of ``records`` with a valid chain (as a holder of the log key would write it)."""
     dump_log(records, path)
 
 
