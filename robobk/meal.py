@@ -39,6 +39,9 @@ __all__ = ["MealPlan", "Assembly", "plan_meal", "assemble", "check_stand_off", "
 
 #: latched places the robot rests in until a person acts (alarm, pause, no person)
 RESTING = ("X8", "X9", "X10")
+#: the host watchdog's timeout (safety case H5), on the plant's clock: a supervisor step
+#: longer than this posts u8 and, on the firmware, stops the link's heartbeat
+HOST_WATCHDOG_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -155,7 +158,7 @@ def assemble(plan: MealPlan, plant, log=None, meta=None, twin=None, actions=None
     sensor of :mod:`robobk.sim.perception`).
     """
     from .feeding.actions import Meal, feeding_actions
-    from .supervisor import MemoryLog, Supervisor
+    from .supervisor import MemoryLog, Supervisor, Watchdog
 
     meal = Meal(bites=plan.bites, poses=plan.poses, scenario=plan.scenario, params=plan.params,
                 arm=getattr(plant, "arm", None), spoon_reach_m=plan.spoon_reach_m,
@@ -165,6 +168,12 @@ def assemble(plan: MealPlan, plant, log=None, meta=None, twin=None, actions=None
         table = actions(table, meal)
     sup = Supervisor(plan.net, plant, table, plan.config,
                      log if log is not None else MemoryLog(), meta or {})
+    # H5: every runner's loop kicks the host watchdog (started at its first step); on the
+    # firmware the link's heartbeat beats only while the loop is alive
+    sup.watchdog = Watchdog(sup, HOST_WATCHDOG_S, clock=plant.now)
+    bind = getattr(plant, "bind_watchdog", None)
+    if bind is not None:
+        bind(sup.watchdog)
     trail = [(0.0, sup.place)]
     watcher = twin if twin is not None else plant
     observe = getattr(watcher, "observe_place", None)

@@ -5,6 +5,11 @@ frames commands with sequence numbers, waits for the matching ACK/NAK, retransmi
 timeout or a CRC NAK, delivers events to a queue, keeps the firmware's 250 ms watchdog fed
 from a heartbeat thread, and reopens a port that disappeared.
 
+The heartbeat's period is measured on the firmware's clock (``clock``: the host's monotonic
+clock on the arm, the simulated time under simavr), and :meth:`Link.gate_heartbeat` ties it
+to the supervisor loop's progress: a hung loop stops the heartbeats, so the firmware's
+watchdog fires and latches its alarm.
+
 Examples
 --------
 >>> link = Link("loop://", heartbeat=None, handshake=False)   # echoes our own frames
@@ -77,12 +82,20 @@ class Link:
         PING on open and check the protocol version.
     reconnect : bool
         Reopen the port when it disappears.
+    clock : callable, optional
+        Seconds on the firmware's clock; the heartbeat's period is measured on it.  Default:
+        the simulated time of ``sim_clock`` when given, else the host's monotonic clock.  A
+        test against the simulator in real time passes the simulator's clock
+        (``lambda: sim.clock.seconds``): on a loaded host the simulated time runs slower or
+        faster than the wall clock, and the firmware measures the line's silence in it.
     sim_clock : robobk.hardware.sim.SimClock, optional
         The firmware runs in lockstep with this host (simavr): while a command waits for
         its reply, the firmware is granted ``GRANT_S`` of simulated time (the line and the
         firmware take their time in simulated time, not the host's), ``EXTEND_S`` more each
         ``EXTEND_AFTER_S`` of wall time it waits at that horizon, and an attempt without a
-        reply after ``SIM_TIMEOUT_S`` of simulated time is retransmitted.
+        reply after ``SIM_TIMEOUT_S`` of simulated time is retransmitted.  The heartbeat's
+        PING then waits for no reply (it grants no time: the firmware's time is the loop's
+        to give).
     """
 
     #: lockstep: how far ahead of its clock the firmware may run while a reply is awaited,
@@ -93,13 +106,18 @@ class Link:
     SIM_TIMEOUT_S = 0.04
 
     def __init__(self, url, heartbeat=WATCHDOG_MS * 0.4e-3, timeout=0.1, retries=5,
-                 handshake=True, reconnect=True, baudrate=BAUD, boot_wait=2.0, sim_clock=None):
+                 handshake=True, reconnect=True, baudrate=BAUD, boot_wait=2.0, sim_clock=None,
+                 clock=None):
         self.url = url
         self.baudrate = baudrate
         self.timeout = timeout
         self.retries = retries
         self.reconnect_enabled = reconnect
         self.sim_clock = sim_clock
+        if clock is None:
+            clock = (lambda: sim_clock.seconds) if sim_clock is not None else time.monotonic
+        self.clock = clock
+        self._hb_alive = None                  # gate_heartbeat(): the loop's progress
         self.events: queue.Queue[EventMessage] = queue.Queue()
         self.stats = {"sent": 0, "retransmits": 0, "crc_naks": 0, "frame_naks": 0, "reconnects": 0}
         self._decoder = FrameDecoder()
@@ -110,7 +128,7 @@ class Link:
         self._replies: dict[int, Ack | Nak] = {}
         self._crc_nak = False
         self._closed = False
-        self._last_tx = 0.0
+        self._last_tx = clock()
         self._listeners = []
         self._port = open_port(url, baudrate)
         self._reader = threading.Thread(target=self._read_loop, name="robobk-link-rx", daemon=True)
@@ -160,21 +178,45 @@ class Link:
 
     # -- heartbeat ----------------------------------------------------------------------------
     def start_heartbeat(self, period: float = WATCHDOG_MS * 0.4e-3):
-        """Keep the watchdog fed: PING whenever nothing was sent for ``period`` seconds."""
+        """Keep the watchdog fed: PING whenever nothing was acknowledged for ``period``
+        seconds of :attr:`clock` (and, once :meth:`gate_heartbeat` was called, only while
+        the loop is alive)."""
         self.stop_heartbeat()
         stop = self._hb_stop = threading.Event()
+        # the clock may run faster than the wall clock (a simulator catching up): look often
+        poll = min(period / 2, 0.005) if self.clock is not time.monotonic else period / 2
 
         def beat():
             # this thread's own event: a later start_heartbeat() must not revive it
-            while not stop.wait(period / 2):
-                if time.monotonic() - self._last_tx >= period:
+            while not stop.wait(poll):
+                alive = self._hb_alive
+                if alive is not None and not alive():
+                    continue                   # the loop hangs: let the firmware's watchdog fire
+                if self.clock() - self._last_tx >= period:
                     try:
-                        self.command(Command.PING)
+                        if self.sim_clock is not None:
+                            self._ping_unacknowledged()
+                        else:
+                            self.command(Command.PING)
                     except LinkError:
                         pass
 
         self._hb_thread = threading.Thread(target=beat, name="robobk-link-hb", daemon=True)
         self._hb_thread.start()
+
+    def gate_heartbeat(self, alive) -> None:
+        """From now on the heartbeat PINGs only while ``alive()`` is true: the supervisor
+        loop made progress within its watchdog's timeout
+        (:meth:`robobk.supervisor.Watchdog.alive`).  ``None`` ungates it."""
+        self._hb_alive = alive
+
+    def _ping_unacknowledged(self) -> None:
+        """A PING frame, its reply not awaited (lockstep: waiting would grant time)."""
+        with self._lock:
+            self._seq = (self._seq + 1) & 0xFF
+            frame = encode_frame(self._seq, encode_command(Command.PING))
+            self.send_raw(frame)
+            self._last_tx = self.clock()
 
     def stop_heartbeat(self):
         """Stop feeding the watchdog (the firmware then stops itself within 250 ms)."""
@@ -256,7 +298,7 @@ class Link:
                 while True:
                     r = self._replies.get(seq)
                     if r is not None and r.command == cmd:
-                        self._last_tx = time.monotonic()   # a valid frame fed the watchdog
+                        self._last_tx = self.clock()   # a valid frame fed the watchdog
                         return r
                     if self._crc_nak or self._closed:
                         break

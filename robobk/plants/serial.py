@@ -39,6 +39,11 @@ Digital twin
     e-stop button drives the firmware's abort pin (A0), so the firmware halts itself and
     its ESTOP event is what the supervisor sees.  Attributes the protocol does not define
     (``person``, ``monitor``, ``observe_place``...) are the twin's.
+Watchdog
+    :meth:`bind_watchdog` (called by :func:`robobk.meal.assemble`) ties the link's heartbeat
+    to the supervisor loop: it beats (on the plant's clock) only while the loop's watchdog
+    holds it alive, so a hung loop lets the firmware's watchdog disable the drives.  Homing,
+    parking and waiting for a stop — bounded waits in the loop's own thread — kick it.
 Recovery
     After an alarm the firmware refuses to move until RESET_ALARM and HOME:
     :meth:`enable_drives` does both (the arm drives to its switches and back off).
@@ -170,16 +175,19 @@ class SerialPlant:
         self._move_seq = 0
         self._status = None
         self._link_ok = True
+        self._watchdog = None
         self._q_prev = None
         self._qd = np.zeros(4)
         try:
             if self.sim is not None:
-                # no heartbeat: the firmware's time passes only when this plant lets it, and
-                # every advance() polls STATUS at least every _SIM_POLL_S of that time.  An
-                # attempt is retransmitted after 40 ms of *simulated* time; the wall-clock
-                # bound only catches a dead simulator, so it is long (a loaded host may not
-                # schedule the simulator for a second)
-                self.link = Link(port, timeout=2.0, heartbeat=None, sim_clock=self.sim.clock)
+                # the firmware's time passes only when this plant lets it, and every
+                # advance() polls STATUS at least every _SIM_POLL_S of that time; the
+                # heartbeat, as on the arm, PINGs after 100 ms of simulated time without one
+                # (when something else lets that time pass: a hung loop).  An attempt is
+                # retransmitted after 40 ms of *simulated* time; the wall-clock bound only
+                # catches a dead simulator, so it is long (a loaded host may not schedule
+                # the simulator for a second)
+                self.link = Link(port, timeout=2.0, sim_clock=self.sim.clock)
             else:
                 self.link = Link(port, timeout=0.1)
         except Exception:
@@ -215,6 +223,16 @@ class SerialPlant:
                 self.link.command(Command.SET_CONFIG, Config.HOMING_PULLOFF, ax,
                                   int(o.homing_pulloff[ax]))
 
+    def bind_watchdog(self, watchdog) -> None:
+        """Gate the link's heartbeat on the supervisor loop's ``watchdog`` (see the module
+        notes)."""
+        self._watchdog = watchdog
+        self.link.gate_heartbeat(watchdog.alive)
+
+    def _kick(self) -> None:
+        if self._watchdog is not None:
+            self._watchdog.kick()
+
     def home(self):
         """Enable the drives and home every joint (blocking); PlantFault on failure."""
         st = self._poll()
@@ -234,6 +252,7 @@ class SerialPlant:
                 if self.options.park_steps is not None:
                     self._park(deadline)
                 return
+            self._kick()
             self._pass(0.02)
         raise PlantFault(f"homing did not finish within {self.options.home_timeout_s} s "
                          "of plant time")
@@ -247,6 +266,7 @@ class SerialPlant:
             if st["state"] == State.IDLE and st["queue"] == 0:
                 self._drop_fw_events(Event.MOVE_DONE)
                 return
+            self._kick()
             self._pass(0.02)
         raise PlantFault(f"parking after homing did not finish within home_timeout_s "
                          f"({self.options.home_timeout_s} s of plant time)")
@@ -537,6 +557,7 @@ class SerialPlant:
                 st = self._poll()
                 if st["state"] != State.MOVING or not self._link_ok:
                     break
+                self._kick()
                 self._pass(0.01)
         self._drop_fw_events(Event.MOVE_DONE)
         self._end_move("move_cancelled")

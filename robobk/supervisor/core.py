@@ -144,6 +144,8 @@ class Supervisor:
         self._active: dict[str, tuple[Action, ActionContext]] = {}
         self._timers: dict[str, tuple[float, TimeoutSpec]] = {}
         self._listeners: list[Callable] = []
+        #: a :class:`~robobk.supervisor.Watchdog` kicked at every step (started at the first)
+        self.watchdog = None
         src = getattr(net, "source", None)
         digest = None
         if src and Path(src).is_file():
@@ -368,6 +370,11 @@ class Supervisor:
     def step(self, dt: float | None = None) -> None:
         """One control period: let plant time pass, route its events, run timers and actions."""
         dt = self.config.period_s if dt is None else dt
+        wd = self.watchdog
+        if wd is not None:
+            if not wd.started:
+                wd.start()
+            wd.kick()
         if self.plant is not None:
             self.plant.advance(dt)
             events = self.plant.events()
@@ -416,7 +423,9 @@ class Supervisor:
         return True
 
     def close(self) -> None:
-        """Cancel every action and write the end record."""
+        """Stop the watchdog, cancel every action and write the end record."""
+        if self.watchdog is not None:
+            self.watchdog.stop()
         for p in list(self._active):
             self._leave(p)
         self.log.write("end", self.now(), marking=self.marking_dict(), fired=len(self.fired),
