@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import pytest
 
-from .fil_helpers import LIMIT_AT, configure_fast, home_all
+from .fil_helpers import LIMIT_AT, configure_fast, home_all, sim_link
 
-from robobk.hardware import Link
 from robobk.hardware.sim import SimFirmware
 
 
@@ -25,7 +24,7 @@ def sim():
 @pytest.fixture
 def link(sim):
     # generous reply timeout: on a loaded CI host the simulator process may be descheduled
-    ln = Link(sim.port, timeout=0.3)
+    ln = sim_link(sim, timeout=0.3)
     yield ln
     ln.close()
 

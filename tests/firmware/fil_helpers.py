@@ -10,6 +10,15 @@ from robobk.hardware import Command, Config, Event
 LIMIT_AT = {0: -30, 1: -20, 2: -10}
 
 
+def sim_link(sim, **kw):
+    """A :class:`~robobk.hardware.Link` to ``sim`` whose heartbeat is timed on the simulated
+    clock: the firmware measures the line's silence in simulated time, which on a loaded host
+    runs slower (or, catching up, faster) than the wall clock."""
+    from robobk.hardware import Link
+
+    return Link(sim.port, clock=lambda: sim.clock.seconds, **kw)
+
+
 def configure_fast(link, speed=4000, accel=40000):
     """Fast moves and fast homing so each test spends milliseconds of simulated time."""
     for ax in range(4):

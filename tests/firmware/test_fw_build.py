@@ -40,14 +40,16 @@ def test_host_unit_tests_pass_under_sanitizers():
 
 def test_the_arduino_core_build_runs_the_same_firmware():
     """Built as the Arduino IDE builds the sketch (core archive, core main), it still works."""
-    from robobk.hardware import Command, Event, Link
+    from robobk.hardware import Command, Event
+
+    from .fil_helpers import sim_link
     from robobk.hardware.sim import SimFirmware
 
     build = build_firmware("arduino")
     elf = build / "arduino" / "robobk.elf"
     assert elf.exists()
     with SimFirmware(limit_at={0: -20, 1: -20, 2: -20}, elf=elf) as sim:
-        with Link(sim.port, timeout=0.3) as link:
+        with sim_link(sim, timeout=0.3) as link:
             assert link.command(Command.PING)["tick_hz"] == 25000
             link.command(Command.ENABLE)
             link.command(Command.HOME, 0x0F)

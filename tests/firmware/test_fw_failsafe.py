@@ -9,13 +9,13 @@ import struct
 
 import pytest
 
-from robobk.hardware import Alarm, Command, Config, Error, Event, Flag, Link, State
+from robobk.hardware import Alarm, Command, Config, Error, Event, Flag, State
 from robobk.hardware.frames import crc16
 from robobk.hardware.protocol_gen import (CONFIG_DEFAULT, CONTACTOR_SETTLE_MS, EEPROM_LAYOUT,
                                           EEPROM_MAGIC, ConfigState)
 from robobk.hardware.sim import SimFirmware
 
-from .fil_helpers import LIMIT_AT, configure_fast, home_all, sim_wait
+from .fil_helpers import LIMIT_AT, configure_fast, home_all, sim_link, sim_wait
 
 N_PARAMS = max(int(c) for c in Config)
 
@@ -126,7 +126,7 @@ def test_a_corrupt_or_foreign_eeprom_is_refused_and_latched(how, state):
         img = bytearray(b"GRBL" + bytes(img[4:]))
     else:
         img = bytearray(image(layout=EEPROM_LAYOUT + 1))
-    with SimFirmware(limit_at=LIMIT_AT, eeprom=bytes(img)) as sim, Link(sim.port, timeout=0.3) as link:
+    with SimFirmware(limit_at=LIMIT_AT, eeprom=bytes(img)) as sim, sim_link(sim, timeout=0.3) as link:
         # opening a port flushes what the firmware sent before: reset it, as a real Uno's
         # DTR does when the port opens, to hear its BOOT
         sim.reset()
@@ -145,7 +145,7 @@ def test_a_corrupt_or_foreign_eeprom_is_refused_and_latched(how, state):
 
 
 def test_a_saved_configuration_is_used_after_a_reset(sim):
-    with Link(sim.port, timeout=0.3) as link:
+    with sim_link(sim, timeout=0.3) as link:
         sim.reset()   # see above: the BOOT after the port was opened
         assert link.wait_event(Event.BOOT, timeout=10).fields["config"] == ConfigState.BLANK
         link.command(Command.SET_CONFIG, Config.HOME_POSITION, 2, -4321)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import time
 
-from robobk.hardware import Alarm, Command, Error, Event, Link, State
+from robobk.hardware import Alarm, Command, Error, Event, State
 from robobk.hardware.protocol_gen import WATCHDOG_MS
 from robobk.hardware.sim import F_CPU
 
-from .fil_helpers import sim_wait
+from .fil_helpers import sim_link, sim_wait
 
 US = F_CPU // 1_000_000   # cycles per microsecond
 
@@ -116,7 +116,7 @@ def test_heartbeat_keeps_the_watchdog_fed(sim, ready):
 
 def test_idle_disabled_firmware_has_no_watchdog_alarm(sim):
     sim_wait(sim, 0.4)   # nobody connected, drivers off: nothing to stop, no alarm
-    with Link(sim.port) as link:
+    with sim_link(sim) as link:
         assert link.command(Command.STATUS)["alarm"] == Alarm.NONE
 
 

@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import time
 
-from .fil_helpers import LIMIT_AT, configure_fast, sim_wait
+from .fil_helpers import LIMIT_AT, configure_fast, sim_link, sim_wait
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, precondition, rule
 
-from robobk.hardware import Alarm, Command, Event, Link, State
+from robobk.hardware import Alarm, Command, Event, State
 from robobk.hardware.sim import F_CPU, SimFirmware
 
 
@@ -27,7 +27,7 @@ class FirmwareMachine(RuleBasedStateMachine):
     def __init__(self):
         super().__init__()
         self.sim = SimFirmware(limit_at=LIMIT_AT)
-        self.link = Link(self.sim.port, timeout=0.3)
+        self.link = sim_link(self.sim, timeout=0.3)
         configure_fast(self.link)
         self.offset = None
         self.abort = False
