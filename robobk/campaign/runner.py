@@ -206,6 +206,9 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
         log.records = records
     asm = assemble(plan, plant, log=log, meta=meta, perception=_perception(settings, inner))
     sup = asm.supervisor
+    # the host watchdog judges the loop on the plant's true time: a clock_jump moves the clock
+    # the supervisor's timers read, not the loop's progress (a jump tripped it at random)
+    sup.watchdog.clock = below.now
     checker = StepChecker(plan.net, sup.config.emergency_label)
     # the panel's client, when the scenario makes it vanish: it holds the seat from the start
     panel = PanelClient(scenario.faults, inner.now) if PanelClient.needed(scenario.faults) else None

@@ -166,3 +166,62 @@ def test_the_panel_assembly_has_the_host_watchdog():
     finally:
         asm.supervisor.close()
         asm.close()
+
+
+def test_the_link_heartbeat_beats_on_its_clock_and_only_while_the_loop_is_alive():
+    """The heartbeat's period is measured on the link's clock (the firmware's: simulated
+    under simavr), not the wall clock, and once gated it beats only while the loop is
+    alive: a hung loop lets the firmware's watchdog fire."""
+    import os
+    import select
+
+    from robobk.hardware import FrameDecoder, Link
+
+    class LinkClock(ManualClock):
+        def __call__(self):
+            if threading.current_thread().name == "robobk-link-hb":
+                self.polls += 1
+            return self.t
+
+    def frames(fd):
+        dec, out = FrameDecoder(), []
+        while select.select([fd], [], [], 0)[0]:
+            out += dec.feed(os.read(fd, 4096))
+        return out
+
+    def wait_frame(fd):
+        deadline = time.monotonic() + 30.0
+        while not select.select([fd], [], [], 0.01)[0]:
+            assert time.monotonic() < deadline, "expected a heartbeat PING, found none"
+        return frames(fd)
+
+    clock, alive = LinkClock(), [True]
+    master, slave = os.openpty()
+    try:
+        link = Link(os.ttyname(slave), heartbeat=None, handshake=False, timeout=0.05,
+                    retries=0, reconnect=False, clock=clock)
+        try:
+            def gate():                         # counts the heartbeat's looks too
+                clock.polls += 1
+                return alive[0]
+
+            link.gate_heartbeat(gate)
+            link.start_heartbeat(0.1)
+            clock.t = 0.099                     # just under the period on the link's clock,
+            clock.polled(20)                    # however much wall time passes
+            assert frames(master) == []
+            clock.t = 0.1
+            assert wait_frame(master)           # the period is reached: a PING
+            alive[0] = False                    # the loop hangs
+            clock.polled(2)
+            frames(master)                      # (what was in flight)
+            clock.t = 10.0
+            clock.polled(20)
+            assert frames(master) == [], "the heartbeat fed the firmware through a hung loop"
+            alive[0] = True                     # the loop is back
+            assert wait_frame(master)
+        finally:
+            link.close()
+    finally:
+        os.close(master)
+        os.close(slave)
