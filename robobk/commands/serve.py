@@ -19,6 +19,11 @@ import sys
 import time
 from pathlib import Path
 
+from ..argtypes import integer
+
+#: the same bound as ``robobk simulate --bites`` and ``robobk run --bites``
+MAX_BITES = 1000
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -39,7 +44,8 @@ def register(subparsers) -> None:
                    help="scenario file (default models/scenario.yaml)")
     p.add_argument("--person", metavar="SCRIPT", default=None,
                    help="the simulated person's script (a file or a name such as pause)")
-    p.add_argument("--bites", type=int, default=3, help="bites in the meal (default 3)")
+    p.add_argument("--bites", type=integer(1, MAX_BITES), default=3,
+                   help="bites in the meal (default 3; at most the panel's settings.max_bites)")
     p.add_argument("--plant", choices=("drake", "ideal"), default="drake",
                    help="with --sim: the Drake arm (default) or the ideal plant (perfect "
                         "steppers, no world: fast runs)")
@@ -99,7 +105,16 @@ def run(args) -> int:
     from ..config.paths import NET_FILE
     from ..panel.config import load_panel_config
 
+    from ..supervisor import JsonlLog
+
+    # the evidence first: an existing log is never deleted or overwritten
+    out = Path(args.out) if args.out else Path("runs") / time.strftime("serve-%Y%m%d-%H%M%S")
+    log_path = out / "log.jsonl"
+    JsonlLog.check_path(log_path)
     panel = load_panel_config(args.panel, net=load_net(NET_FILE))
+    if args.bites > panel.settings.max_bites:
+        raise RobobkError(f"--bites: expected at most the panel's settings.max_bites "
+                          f"({panel.settings.max_bites}, the bowl's portions), found {args.bites}")
     camera = None
     if args.camera is not None:        # opened first: a bad source is bad input, nothing moves
         from ..vision.sources import open_source
@@ -114,11 +129,6 @@ def run(args) -> int:
     host, port = sock.getsockname()[:2]
     loopback = Guard.is_loopback(args.host)
     token = None if loopback else new_token()
-    out = Path(args.out) if args.out else Path("runs") / time.strftime("serve-%Y%m%d-%H%M%S")
-    out.mkdir(parents=True, exist_ok=True)
-    log_path = out / "log.jsonl"
-    if log_path.exists():
-        log_path.unlink()
     plant = "serial" if args.port else args.plant
 
     def build():

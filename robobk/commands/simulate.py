@@ -85,11 +85,17 @@ def run(args) -> int:
         raise RobobkError(f"--max-time: expected simulated seconds > 0, found {args.max_time}")
     if args.meshcat_hold < 0:
         raise RobobkError(f"--meshcat-hold: expected seconds >= 0, found {args.meshcat_hold}")
+    from ..supervisor import JsonlLog
+
     out = Path(args.out) if args.out else Path("runs") / time.strftime("simulate-%Y%m%d-%H%M%S")
-    out.mkdir(parents=True, exist_ok=True)
     log_path = out / "log.jsonl"
-    if log_path.exists():
-        log_path.unlink()
+    # an existing log is never deleted or overwritten, nor the summaries beside it; the
+    # directory is created with the log, once every input has been checked
+    JsonlLog.check_path(log_path)
+    for name in ("summary.json", "summary.html"):
+        if (out / name).exists():
+            raise RobobkError(f"--out {out}: expected a directory without a run's results, "
+                              f"found {out / name} (choose a new --out)")
     meshcat = None
     if args.meshcat:
         from pydrake.geometry import Meshcat

@@ -2,7 +2,12 @@
 
 A control is a button: an ``id``, its accessible ``name`` and what it ``offers``:
 place → the signal it posts there (``"*"`` for any place the net enables it).  The
-file is checked against the net it will drive: every place and signal must exist.
+file is checked against the net it will drive: every place and signal must exist, the
+Stop control posts the emergency signal wherever the net enables it, no control posts a
+signal only the robot's own detectors may post (:data:`DETECTOR_SIGNALS`), and the
+heartbeat covers at least the places P11 judges (the spoon near the face) and posts the
+pause or the emergency signal there.  Timings and the eye-spacing limits are bounded
+(:data:`HEARTBEAT_MAX_S`, :data:`LONG_PRESS_MAX_S`, :data:`EYE_DISTANCE_MM`).
 
 Examples
 --------
@@ -20,6 +25,9 @@ from __future__ import annotations
 import math
 
 from dataclasses import dataclass, field
+from typing import Annotated
+
+from pydantic import Field
 
 from ..config.paths import MODELS_DIR
 from ..errors import DataFileError
@@ -27,9 +35,28 @@ from ..config.schema import load_data_yaml, load_dataclass
 from ..feeding.mouth import MouthOpen
 
 __all__ = ["Control", "Heartbeat", "SingleSwitch", "MouthOpen", "PanelSettings", "PanelConfig",
-           "PANEL_FILE", "load_panel_config"]
+           "PANEL_FILE", "load_panel_config", "DETECTOR_SIGNALS", "HEARTBEAT_MAX_S",
+           "LONG_PRESS_MAX_S", "EYE_DISTANCE_MM", "MAX_BITES"]
 
 PANEL_FILE = MODELS_DIR / "panel.yaml"
+
+#: Signals that report what the robot itself measured (the net's descriptions): food seen
+#: (food_located), positioning complete (u2), grasp confirmed (u3), face visually located
+#: (u4), feeding position reached (u5), a search failed (u11).  Only the feeding actions and
+#: the supervisor's timeouts post them; a panel control never does.
+DETECTOR_SIGNALS = frozenset({"food_located", "u2", "u3", "u4", "u5", "u11"})
+#: The longest silence of the controlling client before the heartbeat pauses the arm (s):
+#: the control seat's own takeover time (``robobk.panel.control.ControlSeat``, 2 s).
+HEARTBEAT_MAX_S = 2.0
+#: The longest hold of the single switch that must press Stop (s).
+LONG_PRESS_MAX_S = 3.0
+#: Interpupillary distances of people from five years old up (mm): Dodgson, "Variation
+#: and extrema of human interpupillary distance", Proc. SPIE 5291 (2004): adults 45-80 mm
+#: (most 50-75 mm), children down to about 40 mm.
+EYE_DISTANCE_MM = (40.0, 80.0)
+#: The most portions a bowl may hold for one meal (``settings.max_bites``; ``robobk serve
+#: --bites``), the same bound as ``robobk simulate`` and ``robobk run``.
+MAX_BITES = 1000
 
 
 @dataclass(frozen=True)
@@ -53,13 +80,14 @@ class Control:
 class Heartbeat:
     """Pause (``signal``) when the controlling client is silent ``timeout_s`` in ``places``."""
 
-    timeout_s: float = 1.0
+    timeout_s: Annotated[float, Field(gt=0, le=HEARTBEAT_MAX_S)] = 1.0
     places: tuple[str, ...] = ("X4", "X5", "X6")
     signal: str = "u10"
 
     def __post_init__(self):
-        if not self.timeout_s > 0:
-            raise ValueError(f"timeout_s must be > 0, found {self.timeout_s}")
+        if not 0 < self.timeout_s <= HEARTBEAT_MAX_S:
+            raise ValueError(f"timeout_s must be within 0..{HEARTBEAT_MAX_S} s, found "
+                             f"{self.timeout_s}")
 
 
 @dataclass(frozen=True)
@@ -67,29 +95,28 @@ class SingleSwitch:
     """Automatic scanning: the highlight moves every ``scan_s``; a long press is Stop."""
 
     scan_s: float = 1.2
-    long_press_s: float = 1.0
+    long_press_s: Annotated[float, Field(gt=0, le=LONG_PRESS_MAX_S)] = 1.0
 
     def __post_init__(self):
-        if not (self.scan_s > 0 and self.long_press_s > 0):
-            raise ValueError(f"scan_s and long_press_s must be > 0, found {self.scan_s}, "
-                             f"{self.long_press_s}")
+        if not (self.scan_s > 0 and 0 < self.long_press_s <= LONG_PRESS_MAX_S):
+            raise ValueError(f"scan_s must be > 0 and long_press_s within 0..{LONG_PRESS_MAX_S} "
+                             f"s, found {self.scan_s}, {self.long_press_s}")
 
 
 @dataclass(frozen=True)
 class PanelSettings:
     """Limits of what the page lets a caregiver edit beyond the verified envelope's own."""
 
-    max_bites: int = 10
-    #: the person's eye spacing a caregiver may enter (mm): adults' interpupillary distances
-    #: lie within about 50-75 mm
+    max_bites: Annotated[int, Field(ge=1, le=MAX_BITES)] = 10
+    #: the person's eye spacing a caregiver may enter (mm), within EYE_DISTANCE_MM
     eye_distance_mm: tuple[float, float] = (45.0, 80.0)
 
     def __post_init__(self):
-        if self.max_bites < 1:
-            raise ValueError(f"max_bites must be >= 1, found {self.max_bites}")
+        if not 1 <= self.max_bites <= MAX_BITES:
+            raise ValueError(f"max_bites must be within 1..{MAX_BITES}, found {self.max_bites}")
         lo, hi = self.eye_distance_mm
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi <= 200):
-            raise ValueError(f"eye_distance_mm must be [min, max] with 0 < min < max <= 200, "
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+            raise ValueError(f"eye_distance_mm must be [min, max] with 0 < min < max, "
                              f"found [{lo}, {hi}]")
 
 
@@ -119,8 +146,12 @@ class PanelConfig:
             iter(self.control(self.stop_control).offers.values()))
 
 
-def load_panel_config(path=None, net=None) -> PanelConfig:
-    """Load ``models/panel.yaml`` (or ``path``); with ``net``, check its places and signals.
+def load_panel_config(path=None, net=None, supervisor=None, limits=None) -> PanelConfig:
+    """Load ``models/panel.yaml`` (or ``path``); with ``net``, check it against the net.
+
+    ``supervisor`` (a :class:`~robobk.supervisor.SupervisorConfig`) and ``limits`` (the
+    :class:`~robobk.safety.SafetyLimits`) give the emergency and pause signals and the
+    places P11 judges; ``None``: those of ``models/supervisor.yaml``.
 
     Raises
     ------
@@ -133,13 +164,19 @@ def load_panel_config(path=None, net=None) -> PanelConfig:
     names = [c.name for c in cfg.controls]
     for i, c in enumerate(cfg.controls):
         if ids.count(c.id) > 1 or names.count(c.name) > 1:
-            raise DataFileError(doc.file, doc.where(("controls", i)), "unique control ids and names",
+            raise DataFileError(doc.file, _where(doc, ("controls", i)), "unique control ids and names",
                                 f"{c.id!r} / {c.name!r} twice")
         if not c.offers:
-            raise DataFileError(doc.file, doc.where(("controls", i, "offers")),
+            raise DataFileError(doc.file, _where(doc, ("controls", i, "offers")),
                                 "at least one place: signal", "none")
+    lo, hi = cfg.settings.eye_distance_mm
+    a, b = EYE_DISTANCE_MM
+    if not a <= lo < hi <= b:
+        raise DataFileError(doc.file, _where(doc, ("settings", "eye_distance_mm")),
+                            f"[min, max] within {a:g}..{b:g} mm (people's interpupillary "
+                            "distances, Dodgson 2004)", f"[{lo:g}, {hi:g}]")
     if cfg.stop_control not in ids:
-        raise DataFileError(doc.file, doc.where(("stop_control",)), f"one of the controls {ids}",
+        raise DataFileError(doc.file, _where(doc, ("stop_control",)), f"one of the controls {ids}",
                             repr(cfg.stop_control))
     if net is not None:
         places = set(net.place_names)
@@ -147,16 +184,68 @@ def load_panel_config(path=None, net=None) -> PanelConfig:
         for i, c in enumerate(cfg.controls):
             for place, sig in c.offers.items():
                 if place != "*" and place not in places:
-                    raise DataFileError(doc.file, doc.where(("controls", i, "offers", place)),
+                    raise DataFileError(doc.file, _where(doc, ("controls", i, "offers", place)),
                                         f"a place of net {net.name!r}", repr(place))
                 if sig not in labels:
-                    raise DataFileError(doc.file, doc.where(("controls", i, "offers", place)),
+                    raise DataFileError(doc.file, _where(doc, ("controls", i, "offers", place)),
                                         f"a signal of net {net.name!r}", repr(sig))
         for j, place in enumerate(cfg.heartbeat.places):
             if place not in places:
-                raise DataFileError(doc.file, doc.where(("heartbeat", "places", j)),
+                raise DataFileError(doc.file, _where(doc, ("heartbeat", "places", j)),
                                     f"a place of net {net.name!r}", repr(place))
         if cfg.heartbeat.signal not in labels:
-            raise DataFileError(doc.file, doc.where(("heartbeat", "signal")),
+            raise DataFileError(doc.file, _where(doc, ("heartbeat", "signal")),
                                 f"a signal of net {net.name!r}", repr(cfg.heartbeat.signal))
+        _check_safety(doc, cfg, net, supervisor, limits)
     return cfg
+
+
+def _where(doc, key) -> str:
+    """``line N (a.b.c)``: the line and the key, for the message."""
+    dotted = ".".join(map(str, key))
+    line = doc.line(key)
+    return f"line {line} ({dotted})" if line is not None else f"key {dotted}"
+
+
+def _check_safety(doc, cfg, net, supervisor, limits) -> None:
+    """What the safety case needs of the panel (see the module notes)."""
+    if supervisor is None:
+        from ..supervisor import load_config
+        supervisor = load_config()
+    if limits is None:
+        from ..safety import load_safety_limits
+        limits = load_safety_limits()
+    em = supervisor.emergency_label
+    for i, c in enumerate(cfg.controls):
+        for place, sig in c.offers.items():
+            if sig in DETECTOR_SIGNALS:
+                raise DataFileError(doc.file, _where(doc, ("controls", i, "offers", place)),
+                                    "a signal a person may post (not one of the detectors' "
+                                    + ", ".join(sorted(DETECTOR_SIGNALS)) + ")", repr(sig))
+    si = [c.id for c in cfg.controls].index(cfg.stop_control)
+    stop = cfg.controls[si]
+    for place, sig in stop.offers.items():
+        if sig != em:
+            raise DataFileError(doc.file, _where(doc, ("controls", si, "offers", place)),
+                                f"the emergency signal {em!r} (the Stop control stops)", repr(sig))
+    if "*" not in stop.offers:
+        raise DataFileError(doc.file, _where(doc, ("controls", si, "offers")),
+                            f'"*": {em} (Stop wherever the net enables it)',
+                            "offers in " + ", ".join(sorted(stop.offers)) + " only")
+    hb = cfg.heartbeat
+    missing = [p for p in limits.level_places if p not in hb.places]
+    if missing:
+        raise DataFileError(doc.file, _where(doc, ("heartbeat", "places")),
+                            "at least the places the spoon is near the face (safety.level_places: "
+                            + ", ".join(limits.level_places) + ")",
+                            "a list without " + ", ".join(missing))
+    pause = supervisor.event_signals.get("pause_requested")
+    allowed = [s for s in (pause, em) if s]
+    if hb.signal not in allowed:
+        raise DataFileError(doc.file, _where(doc, ("heartbeat", "signal")),
+                            "the pause or the emergency signal (" + " or ".join(allowed) + ")",
+                            repr(hb.signal))
+    for j, place in enumerate(hb.places):
+        if not any(p == place for t in net.transitions_labelled(hb.signal) for p, _ in t.inputs):
+            raise DataFileError(doc.file, _where(doc, ("heartbeat", "places", j)),
+                                f"a place where the net enables {hb.signal!r}", repr(place))

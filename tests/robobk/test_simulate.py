@@ -167,3 +167,51 @@ def test_an_unsafe_run_fails(tmp_path, capsys):
     assert code == 0 and r["same_as_run"]
     for k in AUDITED:
         assert r["summary"][k] == s[k], k
+
+
+def _tree(d: Path) -> dict:
+    return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+
+@pytest.mark.parametrize("command", ["simulate", "serve"])
+@pytest.mark.parametrize("refused", [False, True], ids=["good input", "refused input"])
+def test_an_existing_log_is_never_deleted_or_overwritten(tmp_path, capsys, command, refused):
+    out = tmp_path / "evidence"
+    out.mkdir()
+    (out / "log.jsonl").write_text('{"seq": 1, "kind": "start"}\n')
+    (out / "notes.txt").write_text("kept\n")
+    before = _tree(out)
+    argv = {"simulate": ["simulate", "--bites", "0", "--no-camera"],
+            "serve": ["serve", "--plant", "ideal", "--http-port", "0"]}[command]
+    if refused:
+        bad = tmp_path / "supervisor.yaml"
+        if command == "simulate":
+            bad.write_text((MODELS / "supervisor.yaml").read_text()
+                           .replace("estop_pressed: u8", "estop_pressed: u99"))
+            argv += ["--config", str(bad)]
+        else:
+            bad = tmp_path / "panel.yaml"
+            bad.write_text((MODELS / "panel.yaml").read_text().replace('{"*": u8}', '{"*": u1}'))
+            argv += ["--panel", str(bad)]
+    code = main([*argv, "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    # the log is named first, whatever else is wrong
+    assert f"{out / 'log.jsonl'}" in err and "a new log file" in err and "Traceback" not in err, err
+    assert _tree(out) == before
+
+
+@pytest.mark.parametrize("command", ["simulate", "serve"])
+def test_a_refused_input_creates_no_output_directory(tmp_path, capsys, command):
+    out = tmp_path / "new"
+    bad = tmp_path / "supervisor.yaml"
+    bad.write_text((MODELS / "supervisor.yaml").read_text()
+                   .replace("estop_pressed: u8", "estop_pressed: u99"))
+    pbad = tmp_path / "panel.yaml"
+    pbad.write_text((MODELS / "panel.yaml").read_text().replace('{"*": u8}', '{"*": u1}'))
+    argv = {"simulate": ["simulate", "--bites", "0", "--no-camera", "--config", str(bad)],
+            "serve": ["serve", "--plant", "ideal", "--http-port", "0", "--panel", str(pbad)]}[command]
+    code = main([*argv, "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and ("event_signals.estop_pressed" in err or "emergency signal" in err), err
+    assert not out.exists()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from robobk.errors import DataFileError
@@ -25,10 +27,73 @@ def test_the_panel_file_is_checked_against_the_net(tmp_path):
     bad.write_text("controls:\n  - {id: go, name: Go, offers: {X0: u1}}\nstop_control: halt\n")
     with pytest.raises(DataFileError, match="line 3"):
         load_panel_config(bad, net=net)
-    for rng in ("[80, 45]", "[0, 60]", "[45, .inf]", "[45]"):
+    for rng in ("[80, 45]", "[0, 60]", "[45, .inf]", "[45]", "[1, 199]", "[39, 60]", "[50, 81]"):
         bad.write_text(f"settings:\n  eye_distance_mm: {rng}\n")
         with pytest.raises(DataFileError, match="eye_distance_mm"):
             load_panel_config(bad, net=net)
+
+
+PANEL = (load_panel_config.__globals__["PANEL_FILE"]).read_text()
+
+# (old, new, fragments of the message): each weakens what the safety case needs of the panel
+PANEL_CASES = {
+    "Stop posts start": ('offers: {"*": u8}}', 'offers: {"*": u1}}',
+                         ["controls.5.offers.*", "the emergency signal 'u8'", "'u1'"]),
+    "Stop only in some places": ('offers: {"*": u8}}', 'offers: {X5: u8}}',
+                                 ["controls.5.offers", '"*": u8', "X5 only"]),
+    "a control posts face located": ("offers: {X6: u6, X10: u7}", "offers: {X6: u6, X10: u7, X4: u4}",
+                                     ["controls.3.offers.X4", "not one of the detectors'", "'u4'"]),
+    "a control posts feeding position reached": ("X5: u10, X6: u10}", "X5: u5, X6: u10}",
+                                                 ["controls.1.offers.X5", "'u5'"]),
+    "Stop everywhere posts u5": ('offers: {"*": u8}}', 'offers: {"*": u5}}', ["'u5'", "detectors'"]),
+    "no dead-man": ("places: [X4, X5, X6] ", "places: [] ",
+                    ["heartbeat.places", "safety.level_places: X4, X5, X6", "without X4, X5, X6"]),
+    "dead-man off at the stand-off": ("places: [X4, X5, X6] ", "places: [X4, X5] ",
+                                      ["heartbeat.places", "without X6"]),
+    "dead-man never fires": ("timeout_s: 1.0 ", "timeout_s: 1.0e+9 ", ["heartbeat.timeout_s", "at most 2", "1000000000.0"]),
+    "heartbeat posts bite taken": ("signal: u10\n", "signal: u6\n",
+                                   ["heartbeat.signal", "the pause or the emergency signal (u10 or u8)",
+                                    "'u6'"]),
+    "a long press never stops": ("long_press_s: 1.0 ", "long_press_s: 1.0e+9 ",
+                                 ["single_switch.long_press_s", "at most 3", "1000000000.0"]),
+    "eye spacing beyond people's": ("eye_distance_mm: [45.0, 80.0]", "eye_distance_mm: [1, 199]",
+                                    ["settings.eye_distance_mm", "within 40..80 mm", "[1, 199]"]),
+    "a misspelt signal": ("X1: u10, X2: u10", "X1: u01, X2: u10",
+                          ["controls.1.offers.X1", "a signal of net 'feeding'", "'u01'"]),
+}
+
+
+def _serve(tmp_path, *argv):
+    from robobk.cli import main
+
+    code = main(["serve", "--plant", "ideal", "--http-port", "0", "--out", str(tmp_path / "out"),
+                 *argv])
+    return code
+
+
+@pytest.mark.parametrize("case", sorted(PANEL_CASES))
+def test_a_panel_file_that_weakens_safety_is_refused_before_anything_runs(tmp_path, capsys, case):
+    old, new, fragments = PANEL_CASES[case]
+    assert PANEL.count(old) == 1, old
+    p = tmp_path / "panel.yaml"
+    p.write_text(PANEL.replace(old, new))
+    code = _serve(tmp_path, "--panel", str(p))
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.startswith("robobk serve: error: ") and str(p) in err and "Traceback" not in err
+    assert re.search(r"line \d+", err), err
+    for f in fragments:
+        assert f in err, (f, err)
+    assert not (tmp_path / "out").exists()          # nothing started, no log
+
+
+@pytest.mark.parametrize("bites, words", [("100000", "within 1..1000"),
+                                          ("11", "settings.max_bites")])
+def test_serve_bounds_the_bites_like_simulate_and_run(tmp_path, capsys, bites, words):
+    code = _serve(tmp_path, "--bites", bites)
+    err = capsys.readouterr().err
+    assert code == 2 and "--bites" in err and words in err, err
+    assert not (tmp_path / "out").exists()
 
 
 def scripted_mouth(schedule):
