@@ -17,6 +17,9 @@ from __future__ import annotations
 import json
 import sys
 
+#: the largest ``--answers`` file read (bytes): a few hundred prompts' worth of lines
+MAX_ANSWERS_BYTES = 64 * 1024
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -40,6 +43,7 @@ def run(args) -> int:
     import yaml
 
     from ..config.options import load_options
+    from ..config.paths import check_writable
     from ..config.poses import load_poses
     from ..config.scenario import default_scenario
     from ..errors import RobobkError
@@ -47,15 +51,28 @@ def run(args) -> int:
     from ..hardware.link import Link
     from ..kinematics import default_arm
 
+    # every file is read and checked before the port is opened
     out = Path(args.write)
     if out.is_dir() or not out.parent.is_dir():
         raise RobobkError(f"--write {out}: expected a file in an existing directory, found "
                           + ("a directory" if out.is_dir() else "no such directory"))
+    check_writable(out, "--write")
     poses = load_poses(scenario=default_scenario())
     home_q = poses["home"]
     arm = default_arm()
     opts = load_options(args.hardware, home_q if args.port == "sim" else None)
-    answers = open(args.answers, encoding="utf-8") if args.answers else None
+    answers = None
+    if args.answers:
+        import io
+
+        from petri.limits import read_bounded
+
+        try:
+            text = read_bounded(args.answers, "an answers file", MAX_ANSWERS_BYTES).decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise RobobkError(f"--answers {args.answers}: expected UTF-8 text, found a byte "
+                              f"0x{exc.object[exc.start]:02x} at offset {exc.start}") from None
+        answers = io.StringIO(text)
     sim = None
     try:
         if args.port == "sim":

@@ -71,6 +71,19 @@ def run_limit(args) -> float:
     return (90.0 * args.bites + 30.0) * args.timeout_scale
 
 
+def _dry_assemble(plan) -> None:
+    """Bind the plan to the ideal plant once: what only a supervisor checks (the bindings,
+    the action table) fails here, before a serial port is opened."""
+    from ..meal import assemble
+    from ..plants.ideal import IdealPlant
+
+    plant = IdealPlant(q0=plan.poses["home"])
+    try:
+        assemble(plan, plant)
+    finally:
+        plant.close()
+
+
 def run(args) -> int:
     from ..config.options import load_options
     from ..errors import RobobkError
@@ -93,6 +106,8 @@ def run(args) -> int:
     poses, sc = plan.poses, plan.scenario
     if args.log:
         JsonlLog.check_path(args.log)          # a directory or an existing log: before the port
+        from ..config.paths import check_writable
+        check_writable(args.log, "--log")
     opts = load_options(args.hardware, poses["home"] if args.port == "sim" else None)
     if args.camera and args.no_camera:
         raise RobobkError("--camera and --no-camera: expected one of them, found both")
@@ -112,6 +127,7 @@ def run(args) -> int:
         person = load_person(args.person)
     if person is not None and args.person is not None:
         check_person_script(plan.net, person, args.person)
+    _dry_assemble(plan)                    # bindings, actions, the supervisor: before the port
     source = None
     if args.camera:
         from ..vision.sources import open_source
@@ -127,7 +143,18 @@ def run(args) -> int:
     # (robobk replay --audit), held until the log exists
     recorder = TrajectoryRecorder(None, twin.monitor) if twin is not None else None
     try:
-        plant = SerialPlant(args.port, options=opts, twin=twin)
+        from ..kinematics import default_arm
+        arm = default_arm()                # the arm SerialPlant drives
+        if args.no_camera:
+            from ..sim.perception import SimulatedPerception
+            perception = SimulatedPerception(camera_model)
+        else:
+            from ..vision.perception import CameraPerception
+            from ..vision.pipeline import Vision
+            perception = CameraPerception(Vision(camera_model, vparams, arm),
+                                          bowl_W=getattr(twin, "bowl_W", None), arm=arm)
+        # every file and option has been read and checked: now the port is opened
+        plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin)
     except BaseException:
         if source is not None:
             source.close()
@@ -136,14 +163,6 @@ def run(args) -> int:
         from ..vision.sources import ExternalCamera
         plant = ExternalCamera(plant, source, vparams.stale_s)
     try:
-        if args.no_camera:
-            from ..sim.perception import SimulatedPerception
-            perception = SimulatedPerception(camera_model)
-        else:
-            from ..vision.perception import CameraPerception
-            from ..vision.pipeline import Vision
-            perception = CameraPerception(Vision(camera_model, vparams, plant.arm),
-                                          bowl_W=getattr(twin, "bowl_W", None), arm=plant.arm)
         log = JsonlLog(args.log) if args.log else MemoryLog()
         a = assemble(plan, plant, log, {"port": args.port, "bites": args.bites,
                                         "twin": twin is not None, "camera": args.camera or

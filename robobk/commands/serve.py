@@ -44,7 +44,7 @@ def register(subparsers) -> None:
                    help="scenario file (default models/scenario.yaml)")
     p.add_argument("--person", metavar="SCRIPT", default=None,
                    help="the simulated person's script (a file or a name such as pause)")
-    p.add_argument("--bites", type=integer(1, MAX_BITES), default=3,
+    p.add_argument("--bites", type=integer(), default=3,
                    help="bites in the meal (default 3; at most the panel's settings.max_bites)")
     p.add_argument("--plant", choices=("drake", "ideal"), default="drake",
                    help="with --sim: the Drake arm (default) or the ideal plant (perfect "
@@ -96,8 +96,8 @@ def run(args) -> int:
     from ..panel.security import Guard, new_token
     from ..panel.session import PanelSession
 
-    if args.bites < 1:
-        raise RobobkError(f"--bites: expected a positive integer, found {args.bites}")
+    if not 1 <= args.bites <= MAX_BITES:
+        raise RobobkError(f"--bites: expected an integer within 1..{MAX_BITES}, found {args.bites}")
     if not (math.isfinite(args.time_scale) and 0 < args.time_scale <= 1000):
         raise RobobkError(f"--time-scale: expected a number in (0, 1000], found {args.time_scale}")
     from petri.io import load_net

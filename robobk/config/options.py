@@ -7,16 +7,50 @@ True
 
 from __future__ import annotations
 
-__all__ = ["load_options", "simulated_switches", "SWITCH_MARGIN_DEG"]
+__all__ = ["load_options", "simulated_switches", "park_problem", "SWITCH_MARGIN_DEG",
+           "SIM_FIXED_KEYS"]
 
 SWITCH_MARGIN_DEG = 40.0   # simulated switches sit this far beyond the lower joint limits
+#: keys the simulated arm's switches fix (``--port sim``): a hardware file that sets one is
+#: refused there rather than silently overridden
+SIM_FIXED_KEYS = ("home_steps", "homing_speed", "sim_limit_at")
+
+
+def park_problem(park_steps, arm=None):
+    """``(axis, expected, found)`` when ``park_steps`` (absolute motor steps) is not a pose
+    within the arm's joint limits, converted with its steps per revolution and the J2→J3
+    coupling; ``None`` when it is (or there is no park pose)."""
+    import math
+
+    import numpy as np
+
+    from ..kinematics import default_arm
+    from ..motion import steps_to_angles
+
+    if park_steps is None:
+        return None
+    arm = arm or default_arm()
+    q = steps_to_angles(np.asarray(park_steps, dtype=float), arm)
+    # one motor step of rounding either way
+    tol = 2 * math.pi / np.asarray(arm.steps_per_rev, dtype=float) * (1 + abs(arm.coupling[2]))
+    for i in range(len(q)):
+        if not (arm.lower[i] - tol[i] <= q[i] <= arm.upper[i] + tol[i]):
+            return (i, f"a pose within the arm's joint limits (J{i + 1} "
+                       f"{math.degrees(arm.lower[i]):g}..{math.degrees(arm.upper[i]):g} deg, "
+                       f"models/arm.yaml)",
+                    f"J{i + 1} at {math.degrees(q[i]):.1f} deg ({int(park_steps[i])} steps)")
+    return None
 
 
 def load_options(path, sim_home_q=None, arm=None):
     """SerialPlant options from ``path`` (YAML; the defaults when ``None``).
 
     With ``sim_home_q`` (the pose the simulated arm powers up in) the simulated limit
-    switches are placed as :func:`simulated_switches` says.
+    switches are placed as :func:`simulated_switches` says; a file that sets one of
+    :data:`SIM_FIXED_KEYS` is refused there, and its ``park_steps`` (if any) are used
+    instead of the home pose.  ``park_steps`` must be a pose within the joint limits
+    (:func:`park_problem`) on every path, and ``home_on_start`` true (the firmware moves
+    only homed joints, and the park pose is reached right after homing).
 
     Raises
     ------
@@ -27,16 +61,40 @@ def load_options(path, sim_home_q=None, arm=None):
     from ..plants.serial import SerialPlantOptions
     from .schema import load_data_yaml, load_dataclass
 
+    given = {}
     if path:
         doc = load_data_yaml(path)
         opts = load_dataclass(SerialPlantOptions, doc)
+
+        def fail(key, expected, found):
+            keys = ".".join(str(k) for k in key)
+            raise DataFileError(doc.file, f"line {doc.line(key)} ({keys})", expected, found)
+
         bad = opts.problem()
         if bad is not None:
-            keys = ".".join(str(k) for k in bad[0])
-            raise DataFileError(doc.file, f"line {doc.line(bad[0])} ({keys})", bad[1], bad[2])
+            fail(*bad)
+        if not opts.home_on_start:
+            fail(("home_on_start",), "true (the firmware moves only homed joints: a run homes "
+                 "first)", "false")
+        given = doc.data if isinstance(doc.data, dict) else {}
+        if sim_home_q is not None:
+            for key in SIM_FIXED_KEYS:
+                if key in given:
+                    fail((key,), f"no {key} with --port sim (the simulated arm's switches fix "
+                         f"{', '.join(SIM_FIXED_KEYS)}; park_steps and the rest are used)",
+                         f"{key} set")
+        bad = park_problem(opts.park_steps, arm)
+        if bad is not None:
+            fail(("park_steps", bad[0]), bad[1], bad[2])
     else:
         opts = SerialPlantOptions()
-    return simulated_switches(opts, sim_home_q, arm) if sim_home_q is not None else opts
+    if sim_home_q is None:
+        return opts
+    sim = simulated_switches(opts, sim_home_q, arm)
+    if given.get("park_steps") is not None:
+        from dataclasses import replace
+        sim = replace(sim, park_steps=opts.park_steps)
+    return sim
 
 
 def simulated_switches(opts, sim_home_q, arm=None):

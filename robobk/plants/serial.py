@@ -149,6 +149,12 @@ class SerialPlant:
         if bad is not None:
             key = ".".join(str(k) for k in bad[0])
             raise RobobkError(f"SerialPlantOptions {key}: expected {bad[1]}, found {bad[2]}")
+        from ..config.options import park_problem
+
+        bad = park_problem(self.options.park_steps, self.arm)   # before the port is opened
+        if bad is not None:
+            raise RobobkError(f"SerialPlantOptions park_steps.{bad[0]}: expected {bad[1]}, "
+                              f"found {bad[2]}")
         self.twin = twin
         self.sim = None
         if port == "sim":

@@ -167,6 +167,12 @@ def load_camera(path=None) -> CameraModel:
         except (TypeError, KeyError, ValueError):
             raise DataFileError(path, at("mount"), "{parent: dh3, translation: [x, y, z], "
                                 "quaternion_xyzw: [x, y, z, w]}", repr(mount)) from None
+        if not np.isfinite(X).all():
+            raise DataFileError(path, at("mount"), "finite numbers (a translation in metres and "
+                                "a non-zero quaternion)", repr(mount))
+    if not (np.isfinite(K).all() and all(math.isfinite(d) for d in dist)):
+        raise DataFileError(path, at("camera_matrix"), "finite intrinsics and distortion",
+                            f"K={K.ravel().tolist()}, distortion={list(dist)}")
     return CameraModel(w, h, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]), dist, X,
                        str(doc.get("camera_name", "arm_camera")))
 

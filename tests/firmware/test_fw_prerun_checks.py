@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import shutil
 
+import pytest
+
 from robobk.cli import main
 from robobk.config.paths import MODELS_DIR
 
@@ -32,3 +34,96 @@ def test_run_refuses_a_stand_off_inside_the_keep_out_sphere_before_any_frame(sim
     assert status.raw["rx"] == "0"              # not one byte reached the firmware: no enable,
     assert not status.enabled                   # no home, no move
     assert status.steps == (0, 0, 0, 0)[:len(status.steps)]
+
+
+# --- every file and option is checked before the port is opened -------------------------
+# ``recorder://`` (tests/firmware/protocol_recorder.py) is a pyserial URL that records whether
+# it was opened and what was written to it: a check that moved after opening fails here.
+
+PARK_BEYOND = "park_steps: [4000, 3000, 600, 0]\n"         # J1 300 deg, J2 270 deg
+
+
+def _recorder(monkeypatch):
+    import serial
+
+    from tests.firmware import protocol_recorder
+
+    monkeypatch.setattr(serial, "protocol_handler_packages",
+                        [*serial.protocol_handler_packages, "tests.firmware"])
+    protocol_recorder.reset()
+    return protocol_recorder
+
+
+def _camera_with_nan_mount(tmp_path):
+    p = tmp_path / "camera.yaml"
+    text = (MODELS_DIR / "camera.yaml").read_text()
+    assert "translation: [-0.00441," in text
+    p.write_text(text.replace("translation: [-0.00441,", "translation: [.nan,"))
+    return p
+
+
+RUN_CASES = {
+    "supervisor maps the e-stop to nothing": (
+        lambda d: ["--config", _write(d, "supervisor.yaml", (MODELS_DIR / "supervisor.yaml")
+                                      .read_text().replace("estop_pressed: u8", "estop_pressed: u99"))],
+        ["event_signals.estop_pressed"]),
+    "park beyond the joint limits": (
+        lambda d: ["--hardware", _write(d, "hardware.yaml", PARK_BEYOND)],
+        ["hardware.yaml, line 1 (park_steps.0)", "J1 -180..180 deg", "J1 at 300.0 deg (4000 steps)"]),
+    "no homing": (lambda d: ["--hardware", _write(d, "hardware.yaml", "home_on_start: false\n")],
+                  ["(home_on_start)", "expected true", "found false"]),
+    "NaN camera mount": (lambda d: ["--camera-file", str(_camera_with_nan_mount(d))],
+                         ["camera.yaml", "(key 'mount')", "finite numbers"]),
+    "unwritable log": (lambda d: ["--log", "/proc/1/robobk-run.log"],
+                       ["--log /proc/1/robobk-run.log: expected a writable place"]),
+}
+
+
+def _write(d, name, text):
+    p = d / name
+    p.write_text(text)
+    return str(p)
+
+
+@pytest.mark.parametrize("case", sorted(RUN_CASES))
+def test_run_checks_every_file_before_the_port_is_opened(tmp_path, capsys, monkeypatch, case):
+    rec = _recorder(monkeypatch)
+    argv, fragments = RUN_CASES[case]
+    code = main(["run", "--port", "recorder://arm", "--bites", "1", "--no-twin", *argv(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.startswith("robobk run: error: ") and "Traceback" not in err, err
+    for f in fragments:
+        assert f in err, (f, err)
+    assert rec.OPENED == [] and bytes(rec.WRITTEN) == b""      # never opened, not one byte
+
+
+DOCTOR_CASES = {
+    "park beyond the joint limits": (
+        lambda d: ["--hardware", _write(d, "hardware.yaml", PARK_BEYOND)], ["(park_steps.0)"]),
+    "no homing": (lambda d: ["--hardware", _write(d, "hardware.yaml", "home_on_start: false\n")],
+                  ["(home_on_start)"]),
+    "unwritable hardware file": (lambda d: ["--write", "/proc/1/hardware.yaml"],
+                                 ["--write /proc/1/hardware.yaml: expected a writable place"]),
+    "answers from a device": (lambda d: ["--answers", "/dev/zero"],
+                              ["/dev/zero", "an answers file (a regular file)", "a character device"]),
+    "answers too long": (lambda d: ["--answers", _write(d, "answers.txt", "\n" * 70000)],
+                         ["answers.txt", "of at most 65536 bytes", "70000 bytes"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(DOCTOR_CASES))
+def test_doctor_checks_every_file_before_the_port_is_opened(tmp_path, capsys, monkeypatch, case):
+    rec = _recorder(monkeypatch)
+    argv, fragments = DOCTOR_CASES[case]
+    args = argv(tmp_path)
+    if "--write" not in args:
+        args += ["--write", str(tmp_path / "hw-out.yaml")]
+    code = main(["doctor", "--port", "recorder://arm", *args])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.startswith("robobk doctor: error: ") and "Traceback" not in err, err
+    for f in fragments:
+        assert f in err, (f, err)
+    assert rec.OPENED == [] and bytes(rec.WRITTEN) == b""
+    assert not (tmp_path / "hw-out.yaml").exists()

@@ -245,3 +245,50 @@ def test_stop_ends_a_trajectory_of_several_firmware_moves(plant):
     ends = [e for e in ev if e.data.get("move_id") == mid]
     assert [(e.name, e.data.get("reason")) for e in ends] == [("move_stopped", "stop")]
     assert not plant.joint_state().moving
+
+
+@pytest.mark.parametrize("port_sim", [False, True], ids=["real arm", "port sim"])
+def test_a_park_pose_beyond_the_joint_limits_is_refused_on_every_path(tmp_path, port_sim):
+    from robobk.config.options import load_options
+    from robobk.config.poses import load_poses
+    from robobk.config.scenario import default_scenario
+    from robobk.errors import DataFileError, RobobkError
+    from robobk.kinematics import default_arm
+    from robobk.plants.serial import SerialPlant, SerialPlantOptions
+
+    import numpy as np
+
+    arm = default_arm()
+    home = load_poses(scenario=default_scenario())["home"] if port_sim else None
+    hw = tmp_path / "hardware.yaml"
+    beyond = angles_to_steps(np.radians([0.0, 0.0, 0.0, 0.0]), arm)
+    beyond[1] = angles_to_steps(np.radians([0.0, 150.0, 0.0, 0.0]), arm)[1]   # J2 limit 144 deg
+    hw.write_text(f"park_steps: {[int(x) for x in beyond]}\n")
+    with pytest.raises(DataFileError) as e:
+        load_options(hw, home, arm)
+    assert "line 1 (park_steps.1)" in str(e.value) and "J2 at 150.0 deg" in str(e.value)
+    assert "J2 -144..144 deg" in str(e.value)
+    # inside the limits it is used as given, on the simulated arm as well
+    inside = angles_to_steps(np.radians([10.0, 100.0, -100.0, 0.0]), arm)
+    hw.write_text(f"park_steps: {[int(x) for x in inside]}\n")
+    assert load_options(hw, home, arm).park_steps == tuple(int(x) for x in inside)
+    # the plant itself refuses such options before it opens its port
+    with pytest.raises(RobobkError, match="park_steps.1"):
+        SerialPlant("/no/such/port", options=SerialPlantOptions(park_steps=tuple(int(x) for x in beyond)))
+
+
+@pytest.mark.parametrize("key, value", [("home_steps", "[0, 0, 0, 0]"),
+                                        ("homing_speed", "[100, 100, 100, 0]"),
+                                        ("sim_limit_at", "[-10, -10, -10]")])
+def test_port_sim_refuses_rather_than_replaces_the_switch_keys_of_a_hardware_file(tmp_path, key, value):
+    from robobk.config.options import load_options
+    from robobk.config.poses import load_poses
+    from robobk.config.scenario import default_scenario
+    from robobk.errors import DataFileError
+
+    hw = tmp_path / "hardware.yaml"
+    hw.write_text(f"home_timeout_s: 20.0\n{key}: {value}\n")
+    assert load_options(hw).home_timeout_s == 20.0                     # the real arm: used
+    with pytest.raises(DataFileError) as e:
+        load_options(hw, load_poses(scenario=default_scenario())["home"])
+    assert f"line 2 ({key})" in str(e.value) and "with --port sim" in str(e.value)
