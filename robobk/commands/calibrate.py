@@ -54,10 +54,9 @@ def _read(path):
     p = Path(path)
     if not p.is_file():
         raise RobobkError(f"{p}: no such image file")
-    im = cv2.imread(str(p), cv2.IMREAD_GRAYSCALE)
-    if im is None:
-        raise RobobkError(f"{p}: not an image OpenCV can read")
-    return im
+    from ..vision.imageio import read_image
+
+    return read_image(p, cv2.IMREAD_GRAYSCALE)     # the header's size checked before decoding
 
 
 def _square(args):

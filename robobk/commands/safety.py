@@ -16,14 +16,33 @@ import json
 import sys
 from pathlib import Path
 
-__all__ = ["register", "run"]
+from ..argtypes import integer
+
+__all__ = ["register", "run", "MAX_SCENARIOS", "MAX_JOBS", "local_cpus"]
+
+#: the most scenarios one campaign draws (about a day of one core at ~1 s a scenario); the
+#: campaign keeps every result in memory
+MAX_SCENARIOS = 100_000
+#: the most workers a campaign asks for on a remote Dask scheduler; local workers
+#: (processes, ``--cluster local``) are capped at the CPUs this process may run on
+MAX_JOBS = 256
+
+
+def local_cpus() -> int:
+    """CPUs this process may run on (its affinity mask; ``os.cpu_count()`` elsewhere)."""
+    import os
+
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("safety", help="randomised fault campaign (P10-P13, the net, "
                               "the model checker's markings)",
                               description=__doc__.split("\n\n")[1])
-    p.add_argument("--scenarios", type=int, default=100, metavar="N",
+    p.add_argument("--scenarios", type=integer(), default=100, metavar="N",
                    help="scenarios to run (default 100)")
     p.add_argument("--seed", type=int, default=1, metavar="S", help="campaign seed (default 1)")
     p.add_argument("--plant", choices=("drake", "sim"), default="drake",
@@ -32,7 +51,7 @@ def register(subparsers) -> None:
                    help="sensor: the simulated sensor reports face and food (fast); pixels: "
                         "the plant renders and the vision pipeline finds them, the camera "
                         "faults act on the images (Drake plant only)")
-    p.add_argument("--jobs", type=int, default=1, metavar="J",
+    p.add_argument("--jobs", type=integer(), default=1, metavar="J",
                    help="worker processes (default 1)")
     p.add_argument("--cluster", metavar="ADDR", default=None,
                    help="run on Dask: 'local' starts a LocalCluster of J workers, an address "
@@ -53,10 +72,15 @@ def run(args) -> int:
     from ..campaign.runner import CampaignSettings, _plan
     from ..errors import RobobkError
 
-    if args.scenarios < 1:
-        raise RobobkError(f"--scenarios: expected a positive integer, found {args.scenarios}")
-    if args.jobs < 1:
-        raise RobobkError(f"--jobs: expected a positive integer, found {args.jobs}")
+    if not 1 <= args.scenarios <= MAX_SCENARIOS:
+        raise RobobkError(f"--scenarios: expected an integer within 1..{MAX_SCENARIOS}, found "
+                          f"{args.scenarios}")
+    remote = args.cluster is not None and args.cluster != "local"
+    cap = MAX_JOBS if remote else min(MAX_JOBS, local_cpus())
+    if not 1 <= args.jobs <= cap:
+        where = ("a remote scheduler's maximum" if remote else
+                 "the CPUs this machine gives this process")
+        raise RobobkError(f"--jobs: expected an integer within 1..{cap} ({where}), found {args.jobs}")
     if args.seed < 0:
         raise RobobkError(f"--seed: expected a non-negative integer, found {args.seed}")
     if args.supervisor is not None and not Path(args.supervisor).is_file():

@@ -66,9 +66,9 @@ def run_detect(args) -> int:
     path = Path(args.image)
     if not path.is_file():
         raise RobobkError(f"{path}: no such image file")
-    bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
-    if bgr is None:
-        raise RobobkError(f"{path}: not an image OpenCV can read (expected PNG, JPEG, BMP, TIFF...)")
+    from ..vision.imageio import read_image
+
+    bgr = read_image(path, cv2.IMREAD_COLOR)       # the header's size checked before decoding
     rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
     vision = _vision(args)
     cam = vision.camera

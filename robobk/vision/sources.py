@@ -131,9 +131,12 @@ class FolderSource:
         while self._n < len(self.files):
             i = self._n
             self._n += 1
-            bgr = cv2.imread(str(self.files[i]), cv2.IMREAD_COLOR)
-            if bgr is None:
-                raise CameraError(f"{self.files[i]}: not a readable image")
+            from ..errors import RobobkError
+            from .imageio import read_image
+            try:
+                bgr = read_image(self.files[i], cv2.IMREAD_COLOR)
+            except RobobkError as exc:
+                raise CameraError(str(exc)) from None
             truth = self.truth[i] if i < len(self.truth) else {}
             return CameraFrame(i / self.fps, cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), truth)
         return None

@@ -135,3 +135,61 @@ def test_an_external_camera_that_stops_is_the_fault_camera_lost(tmp_path):
     assert seen[:3] == [pytest.approx(0.0), pytest.approx(0.1), pytest.approx(0.2)]
     assert seen[-1] == pytest.approx(0.2)              # the last frame stays, restamped never
     assert plant.drives_enabled                         # everything else is the plant's
+
+
+def _huge_png(path, side=16000):
+    """A valid grayscale PNG of side × side pixels: about 250 kB on disk, 256 MB decoded."""
+    import struct
+    import zlib
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    z = zlib.compressobj(9)
+    row = b"\x00" * (side + 1)
+    idat = b"".join(z.compress(row) for _ in range(side)) + z.flush()
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", side, side, 8, 0, 0, 0, 0))
+                     + chunk(b"IDAT", idat) + chunk(b"IEND", b""))
+    return path
+
+
+@pytest.mark.parametrize("reader", ["vision detect", "camera folder", "calibrate"])
+def test_an_image_beyond_the_pixel_budget_is_refused_before_it_is_decoded(tmp_path, reader):
+    import os
+    import subprocess
+    import sys
+
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    png = _huge_png(folder / "big.png")
+    assert png.stat().st_size < 1_000_000
+    root = Path(__file__).resolve().parents[2]
+    argv = {"vision detect": ["vision", "detect", str(png)],
+            "camera folder": ["vision", "live", "--camera", str(folder), "--max-frames", "1"],
+            "calibrate": ["calibrate", "intrinsics", "--board", "9x6", "--square", "0.025",
+                          "--out", str(tmp_path / "cam.yaml"), str(png)]}[reader]
+    # the command, then its peak resident memory (decoding alone would take 256 MB)
+    code = ("import resource, sys; from robobk.cli import main; c = main(sys.argv[1:]); "
+            "sys.stderr.write('maxrss_kb=%d' % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); "
+            "sys.exit(c)")
+    r = subprocess.run([sys.executable, "-c", code, *argv], cwd=root, capture_output=True,
+                       text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
+    err, _, rss = r.stderr.rpartition("maxrss_kb=")
+    assert r.returncode == 2, r.stderr
+    assert "big.png" in err and "at most 33177600 pixels" in err and "16000 x 16000" in err, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert int(rss) < 400_000, f"peak memory {int(rss) // 1024} MB"
+
+
+def test_read_image_checks_the_header_before_decoding(tmp_path):
+    from robobk.errors import RobobkError
+    from robobk.vision.imageio import MAX_IMAGE_PIXELS, read_image
+
+    png = _huge_png(tmp_path / "big.png")
+    with pytest.raises(RobobkError, match=r"at most 33177600 pixels.*16000 x 16000"):
+        read_image(png, cv2.IMREAD_GRAYSCALE)
+    ok = tmp_path / "ok.png"
+    cv2.imwrite(str(ok), np.zeros((4320, 7680), np.uint8))       # the budget itself: read
+    assert read_image(ok, cv2.IMREAD_GRAYSCALE).shape == (4320, 7680) and 7680 * 4320 == MAX_IMAGE_PIXELS
+    with pytest.raises(RobobkError, match="a regular file"):
+        read_image("/dev/zero")

@@ -202,3 +202,20 @@ def test_the_campaign_plant_renders_nothing_yet_reports_what_the_camera_would_se
     plant.advance(0.2)
     frame = plant.camera_frame()
     assert frame.image is None and frame.truth["mouth_visible"]
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--scenarios", str(10**12)], "--scenarios: expected an integer within 1..100000, found 1000000000000"),
+    (["--cluster", "local", "--jobs", "{over}"], "--jobs: expected an integer within 1..{cpus} (the CPUs"),
+    (["--jobs", "1000"], "--jobs: expected an integer within 1..{cpus} (the CPUs"),
+    (["--cluster", "tcp://127.0.0.1:1", "--jobs", "100000"], "--jobs: expected an integer within 1..256"),
+])
+def test_a_campaign_beyond_its_documented_size_is_refused_before_it_starts(tmp_path, capsys, argv, words):
+    from robobk.commands.safety import local_cpus
+
+    out = tmp_path / "out"
+    argv = [a.format(over=local_cpus() + 1) for a in argv]
+    code = main(["safety", *argv, "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and words.format(cpus=local_cpus()) in err and "Traceback" not in err, err
+    assert not out.exists()
