@@ -47,8 +47,9 @@ def load_options(path, sim_home_q=None, arm=None):
 
     With ``sim_home_q`` (the pose the simulated arm powers up in) the simulated limit
     switches are placed as :func:`simulated_switches` says; a file that sets one of
-    :data:`SIM_FIXED_KEYS` is refused there, and its ``park_steps`` (if any) are used
-    instead of the home pose.  ``park_steps`` must be a pose within the joint limits
+    :data:`SIM_FIXED_KEYS` to another value than the simulated arm's is refused there
+    (never silently replaced), and its ``park_steps`` (if any) are used instead of the home
+    pose.  ``park_steps`` must be a pose within the joint limits
     (:func:`park_problem`) on every path, and ``home_on_start`` true (the firmware moves
     only homed joints, and the park pose is reached right after homing).
 
@@ -78,11 +79,13 @@ def load_options(path, sim_home_q=None, arm=None):
                  "first)", "false")
         given = doc.data if isinstance(doc.data, dict) else {}
         if sim_home_q is not None:
+            fixed = simulated_switches(opts, sim_home_q, arm)
             for key in SIM_FIXED_KEYS:
-                if key in given:
-                    fail((key,), f"no {key} with --port sim (the simulated arm's switches fix "
-                         f"{', '.join(SIM_FIXED_KEYS)}; park_steps and the rest are used)",
-                         f"{key} set")
+                mine, theirs = getattr(opts, key), getattr(fixed, key)
+                if key in given and tuple(mine) != tuple(theirs):
+                    fail((key,), f"with --port sim, no {key} or the simulated arm's own "
+                         f"{list(theirs)} (its switches fix {', '.join(SIM_FIXED_KEYS)}; "
+                         "park_steps and the other keys are used)", str(list(mine)))
         bad = park_problem(opts.park_steps, arm)
         if bad is not None:
             fail(("park_steps", bad[0]), bad[1], bad[2])

@@ -292,3 +292,8 @@ def test_port_sim_refuses_rather_than_replaces_the_switch_keys_of_a_hardware_fil
     with pytest.raises(DataFileError) as e:
         load_options(hw, load_poses(scenario=default_scenario())["home"])
     assert f"line 2 ({key})" in str(e.value) and "with --port sim" in str(e.value)
+    # the simulated arm's own values (a file robobk doctor --port sim wrote) are accepted
+    home = load_poses(scenario=default_scenario())["home"]
+    own = load_options(None, home)
+    hw.write_text(f"{key}: {list(getattr(own, key))}\n")
+    assert getattr(load_options(hw, home), key) == getattr(own, key)

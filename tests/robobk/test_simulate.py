@@ -182,7 +182,9 @@ def test_an_existing_log_is_never_deleted_or_overwritten(tmp_path, capsys, comma
     (out / "notes.txt").write_text("kept\n")
     before = _tree(out)
     argv = {"simulate": ["simulate", "--bites", "0", "--no-camera"],
-            "serve": ["serve", "--plant", "ideal", "--http-port", "0"]}[command]
+            # an address that does not resolve: without the log check serve fails at the bind
+            "serve": ["serve", "--plant", "ideal", "--http-port", "0",
+                      "--host", "no.such.host.invalid"]}[command]
     if refused:
         bad = tmp_path / "supervisor.yaml"
         if command == "simulate":

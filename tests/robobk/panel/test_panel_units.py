@@ -66,8 +66,10 @@ PANEL_CASES = {
 def _serve(tmp_path, *argv):
     from robobk.cli import main
 
-    code = main(["serve", "--plant", "ideal", "--http-port", "0", "--out", str(tmp_path / "out"),
-                 *argv])
+    # an address that does not resolve: a check that is missing fails at the bind (with
+    # another message) instead of serving for ever
+    code = main(["serve", "--plant", "ideal", "--http-port", "0", "--host", "no.such.host.invalid",
+                 "--out", str(tmp_path / "out"), *argv])
     return code
 
 
