@@ -67,6 +67,12 @@ RUN_CASES = {
         lambda d: ["--config", _write(d, "supervisor.yaml", (MODELS_DIR / "supervisor.yaml")
                                       .read_text().replace("estop_pressed: u8", "estop_pressed: u99"))],
         ["event_signals.estop_pressed"]),
+    "a place bound to an unknown action": (
+        lambda d: ["--config", _write(d, "supervisor.yaml", (MODELS_DIR / "supervisor.yaml")
+                                      .read_text().replace("  check_invariants: true",
+                                                           "  check_invariants: true\n"
+                                                           "  bindings: {X5: no_such_action}"))],
+        ["place 'X5' binds to action 'no_such_action'"]),
     "park beyond the joint limits": (
         lambda d: ["--hardware", _write(d, "hardware.yaml", PARK_BEYOND)],
         ["hardware.yaml, line 1 (park_steps.0)", "J1 -180..180 deg", "J1 at 300.0 deg (4000 steps)"]),

@@ -123,7 +123,7 @@ mutations:
     mechanism: --port sim refuses a hardware file's switch keys instead of replacing them silently
     file: robobk/config/options.py
     find: |
-      if key in given:
+      if key in given and tuple(mine) != tuple(theirs):
     replace: |
       if False:
     kills:
@@ -180,3 +180,10 @@ mutations:
       if not (0 < w and 0 < h):
     kills:
       - tests/robobk/test_vision_detect.py::test_read_image_checks_the_header_before_decoding
+  - id: run-binds-supervisor-before-port
+    mechanism: robobk run binds the supervisor once (bindings, actions) before it opens the port
+    file: robobk/commands/run.py
+    find: "    _dry_assemble(plan) "
+    replace: "    pass "
+    kills:
+      - "tests/firmware/test_fw_prerun_checks.py::test_run_checks_every_file_before_the_port_is_opened[a place bound to an unknown action]"
