@@ -2,6 +2,9 @@
 vision:
   face:
     detector: mesh            # mesh: BlazeFace + 468-point face mesh; haar: OpenCV's cascade
+    blazeface: back           # BlazeFace model: back (256 px input), short (128), full (192 px)
+    tile_px: 400              # also search 400 px tiles (faces from 40 px wide); 0: whole frame only
+    search_every: 3           # tracking: the whole frame is searched for new faces every 3rd frame
     min_score: 0.5            # BlazeFace box score
     min_mesh_score: 0.5       # face-mesh face score
     nms_iou: 0.3
@@ -18,6 +21,10 @@ vision:
     min_distance_m: 0.05      # nearer or farther estimates are rejected
     max_distance_m: 1.5
     lost_s: 0.5               # a confirmed face survives gaps this long
+  target:                     # which face is the person (robobk.vision.target)
+    seat_radius_m: 0.08       # a face whose mouth is this near the scene's person::mouth
+    match_m: 0.06             # the person, once held: within this of the last placement
+    margin_px: 40.0           # the person is expected in view this far inside the image
   food:
     min_saturation: 70        # HSV saturation (0-255): food against a white or grey bowl
     min_fraction: 0.05        # food pixels / bowl-region pixels for "food present"

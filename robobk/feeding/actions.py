@@ -350,6 +350,8 @@ class SearchFace(_Moves):
         self._next_t = now + self.meal.params.ibvs_period_s
         q = _q(ctx)
         det = self.meal.perception.face(ctx.plant.camera_frame(), q)
+        if _target_alarm(self.meal, ctx):
+            return
         target = self._search.step(q, None if det is None else det.offset_px, now,
                                    None if det is None else det.position_W)
         if det is not None and self._search.located and det.position_W is not None:
@@ -361,6 +363,19 @@ class SearchFace(_Moves):
         if target is not None:   # a sweep angle, or an IBVS step (none when centred: the
             self._queue = [self.to_joints(target)]       # arm does not chase the head's sway)
             self._next(ctx)
+
+
+def _target_alarm(meal, ctx, action=None) -> bool:
+    """The person's face lost with another face in view (robobk.vision.target): stop and
+    pause (u10) with the reason; the arm never switches to the other face."""
+    alarm = getattr(meal.perception, "target_alarm", None)
+    if not alarm:
+        return False
+    meal.faces_lost += 1
+    if action is not None:
+        action.cancel(ctx)
+    ctx.emit("u10", reason=alarm)
+    return True
 
 
 def _feed_points(meal):
@@ -403,6 +418,9 @@ class ApproachMouth(_Moves):
             return
         if meal.perception.face(ctx.plant.camera_frame(), q) is not None:
             self._misses = 0
+            return
+        if _target_alarm(meal, ctx, self):
+            self._lost = True
             return
         self._misses += 1
         if self._misses >= meal.params.approach_lost_checks:

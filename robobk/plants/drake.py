@@ -43,6 +43,9 @@ __all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
 #: the face textures' mouth-open ratio (closed, open) as the face mesh reads them frontally
 TEXTURE_RATIO = {False: 0.075, True: 0.21}
 
+#: the caregiver's mouth (her face quad's origin) from her head's centre (models/scene/caregiver.sdf)
+CAREGIVER_MOUTH = np.array([-0.0866, 0.0, -0.02])
+
 # where the plant parks what must not be seen (the face not showing, the food of an empty bowl):
 # far below the table, beyond the camera's far clipping plane, so the renderer culls it
 _PARKED_W = np.array([0.0, 0.0, -10 * FAR_CLIP_M])
@@ -99,6 +102,7 @@ class DrakePlant(SimulatedDrives):
         self.person_body = self.plant.GetBodyByName("person")
         self.face_bodies = {k: self.plant.GetBodyByName(f"face_{k}") for k in ("closed", "open")}
         self.food_body = self.plant.GetBodyByName("food")
+        self.caregiver_body = self.plant.GetBodyByName("caregiver")
         self.tool_body = self.plant.GetBodyByName(self.arm.tool_frame)
         self._forces = MultibodyForces(self.plant)
         self._v_idx = np.array([self.plant.GetJointByName(n).velocity_start() for n in self.arm.urdf_joints])
@@ -276,6 +280,9 @@ class DrakePlant(SimulatedDrives):
         for k, body in self.face_bodies.items():
             pose = X(head + front) if k == show else X(_PARKED_W)
             self.plant.SetFreeBodyPose(self.plant_context, body, pose)
+        carer = self.person.caregiver_head(self.t)
+        self.plant.SetFreeBodyPose(self.plant_context, self.caregiver_body,
+                                   X(_PARKED_W if carer is None else carer))
         # the food's top goes down from the full surface to the bowl's bottom, portion by portion
         full = self.options.portions
         if self.portions > 0:
@@ -512,7 +519,14 @@ class DrakePlant(SimulatedDrives):
             u = c.fx * p_C[0] / p_C[2] + c.cx
             v = c.fy * p_C[1] / p_C[2] + c.cy
             vis = 0 <= u < c.width and 0 <= v < c.height and self.person.face_visible
-        return {"mouth_visible": bool(vis), "mouth_px": None if u is None else (float(u), float(v)),
+        carer = self.person.caregiver_head(self.t)
+        carer_px = None
+        if carer is not None:
+            q_C = X_WC.inverse().multiply(carer + CAREGIVER_MOUTH)
+            if q_C[2] > 0.05:
+                carer_px = (float(c.fx * q_C[0] / q_C[2] + c.cx), float(c.fy * q_C[1] / q_C[2] + c.cy))
+        return {"caregiver_mouth_px": carer_px,
+                "mouth_visible": bool(vis), "mouth_px": None if u is None else (float(u), float(v)),
                 "mouth_distance_m": float(p_C[2]), "mouth_W": tuple(float(x) for x in mouth),
                 "mouth_open": bool(self.person.mouth_open),
                 # what the simulated sensor of a run without rendering reports: the face

@@ -78,10 +78,11 @@ def build_diagram(scenario, options: DrakePlantOptions, meshcat=None):
     parser = Parser(plant)
     parser.package_map().Add("robobk", scenario.base_dir)
     directives, person_xyz = _directives_without_person_weld(scenario.path("scene"))
-    # what a camera sees that nothing collides with: the person's face photograph, the food.
+    # what a camera sees that nothing collides with: the person's face photograph, the food,
+    # the caregiver (parked out of sight unless the person script brings her in).
     # Registered first, so the renderer draws them first: the head and the bowl behind them
     # then fail the depth test instead of being shaded and painted over.
-    for extra in ("person_face.sdf", "food.sdf"):
+    for extra in ("person_face.sdf", "food.sdf", "caregiver.sdf"):
         parser.AddModels(str(Path(scenario.base_dir) / "scene" / extra))
     ProcessModelDirectives(directives, plant, parser)
     plant.Finalize()

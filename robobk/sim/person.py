@@ -21,6 +21,20 @@ Behaviours (``do``)
     deliver it stalls.
 ``refuse_bite``
     The next time the spoon is offered the person does not take the food.
+``caregiver_enters`` / ``caregiver_leans``
+    The caregiver (``caregiver``, below) walks in to where she stands, for
+    ``duration_s`` (``null``: she stays), or leans in towards the person for
+    ``duration_s``.
+
+The caregiver (a second face the camera may see)
+------------------------------------------------
+``caregiver`` (default none) puts a second person beside the seat: her head's
+centre ``stand_m`` (world, m), reached in ``walk_s`` from ``from_m`` (out of
+view); leaning in moves her head by ``lean_m`` over ``lean_s``.  Without a
+``caregiver_enters`` behaviour she stands there from the start.  The Drake
+plant renders her (``models/scene/caregiver.sdf``: a photograph on a quad, like
+the person's face); she never touches anything, and the robot must never
+take her face for the person's (docs/vision.md).
 
 The mouth (what the arm camera sees on the face)
 ------------------------------------------------
@@ -49,13 +63,13 @@ import numpy as np
 from ..config.schema import load_data_yaml, load_dataclass
 
 __all__ = ["HeadMotion", "MouthCue", "Trigger", "Behaviour", "PersonScript", "load_person", "PersonState",
-           "PERSON_FILE", "person_file"]
+           "PERSON_FILE", "person_file", "Caregiver"]
 
 from ..config.paths import MODELS_DIR as MODELS  # noqa: E402
 PERSON_FILE = MODELS / "person.yaml"
 
 Do = Literal["press_estop", "release_estop", "ask_pause", "press_start", "turn_away",
-             "leave_view", "overload", "refuse_bite"]
+             "leave_view", "overload", "refuse_bite", "caregiver_enters", "caregiver_leans"]
 
 
 @dataclass(frozen=True)
@@ -131,6 +145,26 @@ class Behaviour:
 
 
 @dataclass(frozen=True)
+class Caregiver:
+    """A caregiver standing beside the seat (see the module notes); world frame, metres."""
+
+    stand_m: tuple[float, float, float] = (0.46, 0.17, 0.36)
+    from_m: tuple[float, float, float] = (0.46, 0.80, 0.36)
+    walk_s: float = 2.0
+    lean_m: tuple[float, float, float] = (-0.03, -0.04, -0.03)
+    lean_s: float = 1.0
+
+    def __post_init__(self):
+        for k in ("walk_s", "lean_s"):
+            if not (getattr(self, k) > 0 and getattr(self, k) < float("inf")):
+                raise ValueError(f"{k} must be a finite number > 0, found {getattr(self, k)}")
+        for k in ("stand_m", "from_m", "lean_m"):
+            v = getattr(self, k)
+            if len(v) != 3 or not all(abs(float(x)) < 10 for x in v):
+                raise ValueError(f"{k} must be 3 numbers within 10 m, found {list(v)}")
+
+
+@dataclass(frozen=True)
 class PersonScript:
     """A person sitting in front of the arm (mouth position from the scene)."""
 
@@ -142,6 +176,7 @@ class PersonScript:
     open_mouth_for_bite: Optional[MouthCue] = field(default_factory=MouthCue)  # None: never
     head_motion: HeadMotion = field(default_factory=HeadMotion)
     behaviours: list[Behaviour] = field(default_factory=list)
+    caregiver: Optional[Caregiver] = None   # a second person beside the seat (None: nobody)
 
     def __post_init__(self):
         if self.bite_delay_s < 0:
@@ -206,6 +241,11 @@ class PersonState:
         self.mouth_open = False       # opens for a loaded spoon coming near, closes on the bite
         self._cue_since = None        # open_mouth_for_bite: its place shown (loaded spoon) since
         self._opened_at = None        # ... the mouth opened for the next bite at
+        carer = script.caregiver
+        enters = any(b.do == "caregiver_enters" for b in script.behaviours)
+        self._carer_in = -1e9 if carer is not None and not enters else None  # walked in at
+        self._carer_out = None        # walks out at
+        self._lean = None             # (leans in at, leans back at or None)
 
     # -- geometry ---------------------------------------------------------------
     def head_position(self, t: float) -> np.ndarray:
@@ -218,6 +258,29 @@ class PersonState:
 
     def mouth(self, t: float) -> np.ndarray:
         return self.head_position(t) + self.mouth_offset
+
+    def caregiver_head(self, t: float):
+        """The caregiver's head centre (world) at ``t``, or ``None`` while she is away."""
+        c = self.script.caregiver
+        if c is None or self._carer_in is None or t < self._carer_in:
+            return None
+        stand, away = np.asarray(c.stand_m, float), np.asarray(c.from_m, float)
+        ease = lambda x: float(np.clip(x, 0.0, 1.0)) ** 2 * (3 - 2 * float(np.clip(x, 0.0, 1.0)))  # noqa: E731
+        if t - self._carer_in < c.walk_s:
+            pos = away + ease((t - self._carer_in) / c.walk_s) * (stand - away)
+        else:
+            pos = stand
+        if self._carer_out is not None and t >= self._carer_out:
+            s = (t - self._carer_out) / c.walk_s
+            if s >= 1.0:
+                return None
+            pos = stand + ease(s) * (away - stand)
+        if self._lean is not None and t >= self._lean[0]:
+            k = ease((t - self._lean[0]) / c.lean_s)
+            if self._lean[1] is not None and t >= self._lean[1]:
+                k = 1.0 - ease((t - self._lean[1]) / c.lean_s)
+            pos = pos + k * np.asarray(c.lean_m, float)
+        return pos
 
     @property
     def face_visible(self) -> bool:
@@ -320,4 +383,8 @@ class PersonState:
             self.overload = (int(b.joint[1]) - 1, b.torque_Nm, until)
         elif b.do == "refuse_bite":
             self.refuse_next = True
+        elif b.do == "caregiver_enters":
+            self._carer_in, self._carer_out = t, until
+        elif b.do == "caregiver_leans":
+            self._lean = (t, until)
         return []

@@ -15,6 +15,7 @@ from pathlib import Path
 from ..config.paths import MODELS_DIR
 from .face import FaceParams
 from .food import FoodParams
+from .target import TargetParams
 from .tracking import TrackParams
 
 __all__ = ["VisionParams", "load_vision_params", "VISION_FILE"]
@@ -27,6 +28,7 @@ class VisionParams:
     face: FaceParams = field(default_factory=FaceParams)
     track: TrackParams = field(default_factory=TrackParams)
     food: FoodParams = field(default_factory=FoodParams)
+    target: TargetParams = field(default_factory=TargetParams)
     stale_s: float = 1.0                # a camera whose frames stop this long is lost
 
     def __post_init__(self):

@@ -102,7 +102,7 @@ class CameraPerception:
 
     name = "camera"
 
-    def __init__(self, vision: Vision | None = None, bowl_W=None, arm=None):
+    def __init__(self, vision: Vision | None = None, bowl_W=None, arm=None, seat_W=None):
         self.vision = vision or Vision(arm=arm)
         self.arm = arm
         if bowl_W is None:
@@ -110,6 +110,35 @@ class CameraPerception:
             bowl_W = bowl_position()
         self.bowl_W = np.asarray(bowl_W, float)
         self.frames_seen = 0
+        self._target_rule(seat_W)
+
+    def _target_rule(self, seat_W) -> None:
+        """The person is the face in the seat (the scene's mouth point), then followed
+        (:mod:`robobk.vision.target`)."""
+        from .target import TargetSelector
+        if seat_W is None:
+            from ..config.scenario import mouth_position
+            seat_W = mouth_position()
+        v = self.vision
+        t = v.params.track
+
+        def in_view(q, point_W):
+            return expects_face(v.camera, q, point_W, (t.min_distance_m, t.max_distance_m),
+                                v.params.target.margin_px, self.arm)
+
+        v.target = TargetSelector(v.params.target, seat_W,
+                                  lambda f, q: mouth_point(v.camera, q, f, self.arm)[0],
+                                  in_view, t.lost_s)
+
+    @property
+    def other_faces(self) -> list:
+        """The faces of the last frame that are not the person's (reported, never acted on)."""
+        return list(self.vision.target.others) if self.vision.target is not None else []
+
+    @property
+    def target_alarm(self):
+        """Why the arm must pause: the person's face lost with another face in view (or None)."""
+        return self.vision.target.alarm if self.vision.target is not None else None
 
     @property
     def camera(self):
@@ -136,7 +165,7 @@ class CameraPerception:
 
     def face(self, frame, q):
         self._count(frame)
-        seen = self.vision.face(frame)
+        seen = self.vision.face(frame, q)
         if seen is None:
             return None
         cam = self.vision.camera

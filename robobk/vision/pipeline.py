@@ -53,6 +53,8 @@ class Vision:
         self.detector = make_face_detector(self.params.face)
         self.track = FaceTrack(self.params.track)
         self.arm = arm
+        self.target = None          # a TargetSelector: which face is the person (None: the
+                                    # most confident plausible one)
         self.frames = 0
         self.last_faces: list = []
         self.last_food = None
@@ -66,6 +68,8 @@ class Vision:
     def reset(self) -> None:
         self.track.reset()
         self.detector.reset()
+        if self.target is not None:
+            self.target.reset()
 
     @property
     def eye_distance_m(self) -> float:
@@ -87,8 +91,11 @@ class Vision:
         self.detector.reset()
         self.track.moved()
 
-    def faces(self, frame):
-        """Raw detections in ``frame`` (most confident first); cached per frame."""
+    def faces(self, frame, q=None):
+        """Raw detections in ``frame`` (most confident first, every face); cached per frame.
+
+        With a :attr:`target` selector and the joints ``q``, only the target's face goes on
+        to the temporal filter; the others are reported (``target.others``), never tracked."""
         if frame is None or frame.image is None:
             return []
         if frame is self._last_frame:
@@ -96,12 +103,18 @@ class Vision:
         self._last_frame = frame
         self.frames += 1
         self.last_faces = self.detector.detect(frame.image, fx=self.camera.fx)
-        self._tracked = self.track.update(self.last_faces, frame.time)
+        chosen = self.last_faces
+        if self.target is not None and q is not None:
+            chosen = self.target.choose(self.last_faces, q, frame.time)
+        self._tracked = self.track.update(chosen, frame.time)
+        if self.target is not None and self._tracked is not None:
+            self.target.confirmed(self._tracked)
         return self.last_faces
 
-    def face(self, frame):
-        """The confirmed face in ``frame`` (temporal filter) as :class:`FaceSeen`, or ``None``."""
-        self.faces(frame)
+    def face(self, frame, q=None):
+        """The confirmed face in ``frame`` (temporal filter; with ``q``, the target's) as
+        :class:`FaceSeen`, or ``None``."""
+        self.faces(frame, q)
         if frame is None or frame.image is None or self._tracked is None:
             return None
         return FaceSeen(self._tracked, self.camera, frame.time)

@@ -1,0 +1,125 @@
+"""Which face is the person to feed: the one in the seat, followed from the search on.
+
+The detector returns every face in the frame.  :class:`TargetSelector` decides, frame by
+frame, which one (if any) is the *target*, from pixels and the joint angles the arm reports
+only:
+
+- each face's mouth is placed in the base frame (``place(face, q)``: the pixel, the
+  distance estimate, the kinematics at ``q`` and the calibrated mount);
+- **before a target is held**, a face is the target when its mouth is within
+  ``seat_radius_m`` of the seat's mouth point (the scene file's ``person::mouth``, where
+  the person sits) — the nearest such face;
+- **once held** (the temporal filter confirmed it), the target is the face in the seat
+  region within ``match_m`` of where the target was last placed — the nearest; no other
+  face ever becomes the target, for the rest of the meal (:meth:`reset` starts a new one);
+- every other face is an *other* face: reported (:attr:`others`), never acted on;
+- the target is **lost** when it should be in view (its last placement projects inside the
+  image, ``margin_px`` in) and has not been seen for ``lost_s``; lost while another face
+  is in view raises :attr:`alarm` (a sentence): the arm pauses (u10) and does not switch.
+  The alarm clears when the target is seen again.
+
+Examples
+--------
+>>> import numpy as np
+>>> from robobk.vision.face import Face
+>>> sel = TargetSelector(TargetParams(), seat_W=(0.3, 0.0, 0.3),
+...                      place=lambda f, q: np.array([0.3 + f.mouth[0] / 1000, 0.0, 0.3]))
+>>> person, carer = Face((0, 0, 9, 9), (0.0, 0.0), 0.9), Face((0, 0, 9, 9), (200.0, 0.0), 0.99)
+>>> sel.choose([carer, person], None, 0.0)[0] is person, sel.others[0] is carer
+(True, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["TargetParams", "TargetSelector"]
+
+
+@dataclass(frozen=True)
+class TargetParams:
+    """``models/vision.yaml``, key ``target``."""
+
+    seat_radius_m: float = 0.08     # a face whose mouth is this near the seat's mouth point
+    match_m: float = 0.06           # the held target: within this of its last placement
+    margin_px: float = 40.0         # the target is expected in view this far inside the image
+
+    def __post_init__(self):
+        for k in ("seat_radius_m", "match_m"):
+            if not getattr(self, k) > 0:
+                raise ValueError(f"{k} must be > 0, found {getattr(self, k)}")
+        if not self.margin_px >= 0:
+            raise ValueError(f"margin_px must be >= 0, found {self.margin_px}")
+
+
+class TargetSelector:
+    """The target face among a frame's faces (see the module notes).
+
+    ``place(face, q)`` gives a face's mouth in the base frame (or ``None``);
+    ``in_view(q, point_W)`` says whether the camera at ``q`` should see a mouth at
+    ``point_W`` (``None``: always).
+    """
+
+    def __init__(self, params: TargetParams, seat_W, place, in_view=None, lost_s: float = 0.5):
+        self.p = params
+        self.seat_W = np.asarray(seat_W, float)
+        self.place = place
+        self.in_view = in_view
+        self.lost_s = float(lost_s)
+        self.reset()
+
+    def reset(self) -> None:
+        self.target_W = None        # where the held target's mouth was last placed
+        self.held = False           # the temporal filter confirmed the target
+        self._seen_t = None         # when the target was last seen
+        self.others: list = []      # the other faces of the last frame
+        self.target = None          # the target face of the last frame (or None)
+        self.alarm: str | None = None
+        self.other_frames = 0       # frames that showed another face
+        self._target_p = None
+
+    def choose(self, faces, q, now: float) -> list:
+        """The target face of this frame as a list (empty: none); sets :attr:`others`."""
+        placed = []
+        for f in faces or ():
+            p = self.place(f, q)
+            placed.append((f, None if p is None else np.asarray(p, float)))
+        if self.held and self.target_W is not None:
+            centre, radius = self.target_W, self.p.match_m
+        else:
+            centre, radius = self.seat_W, self.p.seat_radius_m
+        best = None
+        for f, p in placed:
+            if p is None or np.linalg.norm(p - self.seat_W) > self.p.seat_radius_m:
+                continue
+            d = float(np.linalg.norm(p - centre))
+            if d <= radius and (best is None or d < best[0]):
+                best = (d, f, p)
+        self.target = None if best is None else best[1]
+        self.others = [f for f, _ in placed if f is not self.target]
+        if self.others:
+            self.other_frames += 1
+        if best is not None:
+            self._seen_t = now
+            self._target_p = best[2]
+            if self.held:
+                self.target_W = best[2]
+            self.alarm = None
+            return [best[1]]
+        if self.held and self.others and self.alarm is None and self._lost(q, now):
+            self.alarm = (f"the person's face is lost and {len(self.others)} other face(s) in "
+                          f"view: the arm does not switch to another face")
+        return []
+
+    def confirmed(self, face) -> None:
+        """The temporal filter confirmed ``face`` (this frame's target): hold it."""
+        if face is not None and face is self.target and not self.held:
+            self.held = True
+            self.target_W = self._target_p
+
+    def _lost(self, q, now) -> bool:
+        if self._seen_t is not None and now - self._seen_t < self.lost_s:
+            return False
+        return self.in_view is None or bool(self.in_view(q, self.target_W))
