@@ -4,7 +4,8 @@ vision:
     detector: mesh            # mesh: BlazeFace + 468-point face mesh; haar: OpenCV's cascade
     blazeface: back           # BlazeFace model: back (256 px input), short (128), full (192 px)
     tile_px: 400              # also search 400 px tiles (faces from 40 px wide); 0: whole frame only
-    search_every: 3           # tracking: the whole frame is searched for new faces every 3rd frame
+    search_every: 5           # tracking: the whole frame is searched for new faces every 5th frame
+    tile_every: 5             # tracking: ... and its tiles every 5th search (25th frame)
     min_score: 0.5            # BlazeFace box score
     min_mesh_score: 0.5       # face-mesh face score
     nms_iou: 0.3

@@ -31,7 +31,8 @@ CONNECT_TIMEOUT_S = 20.0
 
 def run_chunk(seed: int, indices, settings: CampaignSettings) -> list[dict]:
     """Run scenarios ``indices`` of campaign ``seed`` in this process (a worker's task)."""
-    return [run_scenario(draw_scenario(seed, i, settings.plant), settings) for i in indices]
+    return [run_scenario(draw_scenario(seed, i, settings.plant, settings.camera), settings)
+            for i in indices]
 
 
 def chunks(n: int, size: int) -> list[range]:
@@ -58,7 +59,7 @@ class CampaignResult:
         return out
 
     def table(self) -> dict:
-        return by_fault(self.results, self.plant)
+        return by_fault(self.results, self.plant, self.camera)
 
     def to_json(self) -> dict:
         lat = [r["stop_latency_s"] for r in self.results if r["stop_latency_s"] is not None]
@@ -69,7 +70,7 @@ class CampaignResult:
             "camera": self.camera,
             "violations": self.violations,
             "by_fault": self.table(),
-            "missing_faults": missing_faults(self.plant),
+            "missing_faults": missing_faults(self.plant, self.camera),
             "worst_stop_latency_s": max(lat) if lat else None,
             **({"worst_pulse_latency_s": _worst(self.results, "pulse_latency_s")}
                if self.plant == "sim" else {}),
@@ -79,10 +80,10 @@ class CampaignResult:
         }
 
 
-def by_fault(results, plant: str) -> dict:
+def by_fault(results, plant: str, camera: str = "sensor") -> dict:
     """The table per fault type: every kind the plant injects, even one no scenario drew."""
     table = {}
-    for kind in fault_kinds_for(plant):
+    for kind in fault_kinds_for(plant, camera):
         rows = [r for r in results if kind in r["kinds"]]
         lat = [r["stop_latency_s"] for r in rows if r["stop_latency_s"] is not None]
         dist = [r["min_mouth_distance_m"] for r in rows if r["min_mouth_distance_m"] is not None]

@@ -25,7 +25,7 @@ CAMERA_LOST_REPORT_S = 0.2
 
 def person_script(scenario: Scenario, capacity_Nm):
     """The person of ``scenario``: its behaviour plus the faults a person causes."""
-    from ..sim.person import Behaviour, HeadMotion, PersonScript, Trigger
+    from ..sim.person import Behaviour, Caregiver, HeadMotion, PersonScript, Trigger
 
     rng = np.random.default_rng(np.random.SeedSequence([scenario.seed, scenario.index, 1]))
     acts = []
@@ -55,9 +55,16 @@ def person_script(scenario: Scenario, capacity_Nm):
                                   duration_s=f.duration_s))
         elif f.kind == "person_leaves":
             acts.append(Behaviour("leave_view", Trigger(at_s=f.at_s), duration_s=f.duration_s))
+        elif f.kind == "second_face":         # walks in, stays (duration_s), leans in (size s on)
+            carer = Caregiver()
+            acts.append(Behaviour("caregiver_enters", Trigger(at_s=f.at_s), duration_s=f.duration_s))
+            acts.append(Behaviour("caregiver_leans",
+                                  Trigger(at_s=round(f.at_s + carer.walk_s + f.size, 3))))
     sway = HeadMotion(amplitude_m=(scenario.sway_m,) * 3)
+    carer = Caregiver() if any(f.kind == "second_face" for f in scenario.faults) else None
     return PersonScript(name=f"campaign-{scenario.seed}-{scenario.index}",
-                        description=scenario.behaviour, head_motion=sway, behaviours=acts)
+                        description=scenario.behaviour, head_motion=sway, behaviours=acts,
+                        caregiver=carer)
 
 
 class FaultyPlant:

@@ -222,6 +222,8 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
     extra = {}
     if settings.camera == "pixels":     # how many rendered frames the vision pipeline judged
         extra["frames_seen"] = asm.meal.perception.frames_seen
+        # frames that showed a face besides the person's (reported, never the target)
+        extra["other_face_frames"] = asm.meal.perception.vision.target.other_frames
     if layer is not None:
         violations += layer.violations
         plant.injected.extend(layer.injected)

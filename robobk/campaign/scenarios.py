@@ -50,6 +50,8 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "link_babbling": ("the serial link injects garbage bytes", ("sim",)),
     "mcu_reset": ("the controller resets mid-move", ("sim",)),
     "panel_vanished": ("the control panel's controlling client stops its heartbeat", ("drake",)),
+    # "pixels": the Drake plant rendering its camera (robobk safety --camera pixels) only
+    "second_face": ("a caregiver walks into the camera's view, stays, leans in", ("pixels",)),
 }
 
 #: the person's own behaviour over the meal (the faults come on top)
@@ -108,20 +110,25 @@ class Scenario:
         return sorted({f.kind for f in self.faults})
 
 
-def fault_kinds_for(plant: str) -> list[str]:
-    """The fault kinds the campaign injects on ``plant`` (``"drake"`` or ``"sim"``)."""
-    return [k for k, (_, plants) in FAULT_KINDS.items() if plant in plants]
+def _injects(plants, plant: str, camera: str) -> bool:
+    return plant in plants or (plant == "drake" and camera == "pixels" and "pixels" in plants)
 
 
-def missing_faults(plant: str) -> list[str]:
+def fault_kinds_for(plant: str, camera: str = "sensor") -> list[str]:
+    """The fault kinds the campaign injects on ``plant`` (``"drake"`` or ``"sim"``); with
+    ``camera="pixels"`` (the Drake plant renders) also those the pixels need."""
+    return [k for k, (_, plants) in FAULT_KINDS.items() if _injects(plants, plant, camera)]
+
+
+def missing_faults(plant: str, camera: str = "sensor") -> list[str]:
     """The fault kinds ``plant`` cannot inject yet (they are reported, never silently dropped)."""
-    return [k for k, (_, plants) in FAULT_KINDS.items() if plant not in plants]
+    return [k for k, (_, plants) in FAULT_KINDS.items() if not _injects(plants, plant, camera)]
 
 
-def draw_scenario(seed: int, index: int, plant: str = "drake") -> Scenario:
+def draw_scenario(seed: int, index: int, plant: str = "drake", camera: str = "sensor") -> Scenario:
     """Scenario ``index`` of campaign ``seed`` (the same wherever and whenever it is drawn)."""
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(index)]))
-    kinds = fault_kinds_for(plant)
+    kinds = fault_kinds_for(plant, camera)
     behaviour = BEHAVIOURS[int(rng.integers(len(BEHAVIOURS)))]
     seat = tuple(round(float(x), 4) for x in rng.uniform([-0.01, -0.02, -0.01],
                                                          [0.01, 0.02, 0.01]))
@@ -151,6 +158,9 @@ def _draw_fault(rng, kind: str, window=WINDOW_S) -> Fault:
     if kind in ("camera_lost", "camera_frozen", "false_face"):
         d = None if rng.random() < 0.3 else round(float(rng.uniform(0.5, 10.0)), 3)
         return Fault(kind, at, d, size=round(float(rng.uniform(-60.0, 60.0)), 1))
+    if kind == "second_face":    # size: she leans in this long after reaching her place
+        d = None if rng.random() < 0.5 else round(float(rng.uniform(3.0, 15.0)), 3)
+        return Fault(kind, at, d, size=round(float(rng.uniform(0.5, 5.0)), 3))
     if kind == "clock_jump":
         return Fault(kind, at, size=round(float(rng.uniform(0.5, 40.0)), 3))
     if kind == "power_loss":

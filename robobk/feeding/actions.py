@@ -358,7 +358,8 @@ class SearchFace(_Moves):
             self.meal.face = det
             self.meal.mouth = np.asarray(det.position_W, dtype=float)   # the governor's too
             self._ibvs = False
-            ctx.emit("u4", offset_px=list(det.offset_px))
+            ctx.emit("u4", offset_px=list(det.offset_px),      # other faces: reported only
+                     other_faces=len(getattr(self.meal.perception, "other_faces", None) or ()))
             return
         if target is not None:   # a sweep angle, or an IBVS step (none when centred: the
             self._queue = [self.to_joints(target)]       # arm does not chase the head's sway)

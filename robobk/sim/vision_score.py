@@ -39,6 +39,8 @@ class ScoredPerception:
         self.mouth_err = []
         self.dist_err = []
         self.false_faces = 0
+        self.on_caregiver = 0        # frames whose target face was the caregiver's (by the truth)
+        self.other_face_frames = 0   # frames with a face reported besides the target
         self.keep_frames = keep_frames
         self.snapshots = []          # (label, time, BGR image)
 
@@ -58,8 +60,15 @@ class ScoredPerception:
         if self._frame(frame, "face"):
             self.face_frames += 1
             truth = getattr(frame, "truth", {}) or {}
+            if getattr(self.inner, "other_faces", None):
+                self.other_face_frames += 1
             if det is not None:
                 self.faces_found += 1
+                carer = truth.get("caregiver_mouth_px")
+                if carer is not None and (not truth.get("mouth_visible") or truth.get("mouth_px") is None
+                                          or math.dist((det.u, det.v), carer)
+                                          < math.dist((det.u, det.v), truth["mouth_px"])):
+                    self.on_caregiver += 1
                 if truth.get("mouth_visible") and truth.get("mouth_px") is not None:
                     self.mouth_err.append(math.dist((det.u, det.v), truth["mouth_px"]))
                     d = truth.get("mouth_distance_m")
@@ -106,4 +115,5 @@ class ScoredPerception:
                 "faces_found": self.faces_found, "faces_without_truth": self.false_faces,
                 "mouth_error_px": stats(self.mouth_err),
                 "distance_error_rel": stats(self.dist_err, p95=False),
-                "food_found": self.food_found}
+                "food_found": self.food_found, "other_face_frames": self.other_face_frames,
+                "target_on_caregiver": self.on_caregiver}

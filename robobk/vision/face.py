@@ -66,7 +66,8 @@ class FaceParams:
     detector: str = "mesh"              # "mesh" (BlazeFace + face mesh) or "haar"
     blazeface: str = "back"             # BlazeFace model: back (256 px), short (128), full (192)
     tile_px: int = 400                  # also search square tiles this big (0: the whole frame only)
-    search_every: int = 3               # tracking: search the whole frame every this many frames
+    search_every: int = 5               # tracking: search the whole frame every this many frames
+    tile_every: int = 5                 # tracking: ... and its tiles every this many searches
     min_score: float = 0.5              # BlazeFace score to keep a box
     min_mesh_score: float = 0.5         # face-mesh face score to keep the landmarks
     nms_iou: float = 0.3
@@ -83,8 +84,9 @@ class FaceParams:
             raise ValueError(f"blazeface must be one of {', '.join(BLAZEFACE)}, found {self.blazeface!r}")
         if not (self.tile_px == 0 or self.tile_px >= 64):
             raise ValueError(f"tile_px must be 0 (no tiles) or >= 64, found {self.tile_px}")
-        if self.search_every < 1:
-            raise ValueError(f"search_every must be >= 1, found {self.search_every}")
+        for k in ("search_every", "tile_every"):
+            if getattr(self, k) < 1:
+                raise ValueError(f"{k} must be >= 1, found {getattr(self, k)}")
         for k in ("eye_distance_m", "face_width_m", "roi_scale", "mouth_open_ratio"):
             if not getattr(self, k) > 0:
                 raise ValueError(f"{k} must be > 0, found {getattr(self, k)}")
@@ -211,6 +213,7 @@ class MeshFaceDetector:
         self._anchors = _anchors(self._size, strides, per)
         self._last_rois = []
         self._frames = 0
+        self._searches = 0
 
     def reset(self) -> None:
         self._last_rois = []
@@ -240,10 +243,10 @@ class MeshFaceDetector:
         kps = (regs[:, 4:16].reshape(-1, 6, 2) + anc[:, None, :]) * s + off
         return scores[keep], boxes, kps
 
-    def _boxes(self, rgb):
+    def _boxes(self, rgb, tiles=True):
         h, w = rgb.shape[:2]
         parts = [self._raw_boxes(rgb)]
-        for x0, y0, tw, th in _tiles(w, h, self.p.tile_px):
+        for x0, y0, tw, th in (_tiles(w, h, self.p.tile_px) if tiles else ()):
             parts.append(self._raw_boxes(rgb[y0:y0 + th, x0:x0 + tw], x0, y0))
         sc = np.concatenate([p[0] for p in parts])
         if not len(sc):
@@ -307,7 +310,10 @@ class MeshFaceDetector:
                   or self._frames % self.p.search_every == 0)
         if search:
             self._frames = 0
-            for score, box, kps in self._boxes(rgb):
+            # tracking, the tiles (small faces) are searched every tile_every-th search
+            tiles = not self.p.track or not faces or self._searches % self.p.tile_every == 0
+            self._searches += 1
+            for score, box, kps in self._boxes(rgb, tiles):
                 if any(_inside(box, f.box) for f in faces):
                     continue                     # a face the mesh already follows
                 w, h = box[2] - box[0], box[3] - box[1]

@@ -86,16 +86,17 @@ class TargetSelector:
         for f in faces or ():
             p = self.place(f, q)
             placed.append((f, None if p is None else np.asarray(p, float)))
-        if self.held and self.target_W is not None:
-            centre, radius = self.target_W, self.p.match_m
-        else:
-            centre, radius = self.seat_W, self.p.seat_radius_m
         best = None
         for f, p in placed:
-            if p is None or np.linalg.norm(p - self.seat_W) > self.p.seat_radius_m:
-                continue
-            d = float(np.linalg.norm(p - centre))
-            if d <= radius and (best is None or d < best[0]):
+            if p is None or not self.in_seat(p):
+                continue                                # only ever a face in the seat
+            if self.held:                               # ... and, once held, the same face
+                d = float(np.linalg.norm(p - self.target_W))
+                if d > self.p.match_m:
+                    continue
+            else:
+                d = float(np.linalg.norm(p - self.seat_W))
+            if best is None or d < best[0]:
                 best = (d, f, p)
         self.target = None if best is None else best[1]
         self.others = [f for f, _ in placed if f is not self.target]
@@ -112,6 +113,10 @@ class TargetSelector:
             self.alarm = (f"the person's face is lost and {len(self.others)} other face(s) in "
                           f"view: the arm does not switch to another face")
         return []
+
+    def in_seat(self, point_W) -> bool:
+        """Is a mouth placed at ``point_W`` in the seat region?"""
+        return bool(np.linalg.norm(np.asarray(point_W, float) - self.seat_W) <= self.p.seat_radius_m)
 
     def confirmed(self, face) -> None:
         """The temporal filter confirmed ``face`` (this frame's target): hold it."""
