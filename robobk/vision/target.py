@@ -15,8 +15,8 @@ only:
 - every other face is an *other* face: reported (:attr:`others`), never acted on;
 - the target is **lost** when it should be in view (its last placement projects inside the
   image, ``margin_px`` in) and has not been seen for ``lost_s``; lost while another face
-  is in view raises :attr:`alarm` (a sentence): the arm pauses (u10) and does not switch.
-  The alarm clears when the target is seen again.
+  is in view raises :attr:`alarm` (a sentence) for that frame: the arm pauses (u10) and
+  does not switch.
 
 Examples
 --------
@@ -109,7 +109,8 @@ class TargetSelector:
                 self.target_W = best[2]
             self.alarm = None
             return [best[1]]
-        if self.held and self.others and self.alarm is None and self._lost(q, now):
+        self.alarm = None
+        if self.held and self.others and self._lost(q, now):
             self.alarm = (f"the person's face is lost and {len(self.others)} other face(s) in "
                           f"view: the arm does not switch to another face")
         return []

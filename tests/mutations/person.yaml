@@ -32,7 +32,7 @@ mutations:
     mechanism: the person lost while another face is in view raises the alarm
     file: robobk/vision/target.py
     find: |
-            if self.held and self.others and self.alarm is None and self._lost(q, now):
+            if self.held and self.others and self._lost(q, now):
     replace: |
             if False:
     kills:
