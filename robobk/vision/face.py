@@ -311,7 +311,7 @@ class MeshFaceDetector:
         if search:
             self._frames = 0
             # tracking, the tiles (small faces) are searched every tile_every-th search
-            tiles = not self.p.track or not faces or self._searches % self.p.tile_every == 0
+            tiles = not self.p.track or self._searches % self.p.tile_every == 0
             self._searches += 1
             for score, box, kps in self._boxes(rgb, tiles):
                 if any(_inside(box, f.box) for f in faces):
