@@ -269,6 +269,137 @@ def bench_depth_bias(plant) -> dict:
     return out
 
 
+def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None) -> list[dict]:
+    """``n`` placements of the mouth as the face search makes them (robobk.feeding.actions,
+    ``SearchFace``): a view centred, then joint 1 turned + and − ``parallax_deg``
+    and back, each view taken when the governed move would have ended, the head swaying
+    meanwhile.  Over the
+    campaign's variations: the seat (±10/±20/±10 mm), the head's sway (amplitude 0–2 mm, 0–6 mm
+    for one person in six, as the campaign's "moving" person; a random phase), where the
+    centring left the camera (the mouth within ``centred_px`` of the image centre).  Each row: the error along the approach (mm, + = the
+    mouth placed beyond the truth, away from the spoon) of the eye-spacing cue alone (``mono``),
+    the triangulation alone (``tri``) and the two fused (``fused``), and ``refused`` (the
+    reason the approach would not start, or ``""``).  Four rendered frames a row."""
+    from dataclasses import replace
+
+    from robobk.config.poses import load_poses
+    from robobk.feeding.actions import Meal, load_feeding_params
+    from robobk.motion import trapezoid
+    from robobk.sim.person import HeadMotion
+    from robobk.vision.camera import camera_pose
+    from robobk.vision.perception import CameraPerception, mouth_point
+    from robobk.vision.servo import image_jacobian
+    from robobk.vision.triangulate import MouthPlacer, project_W
+
+    poses, params = load_poses(), load_feeding_params()
+    pp = params.placement
+    meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=params, arm=plant.arm)
+    u = np.asarray(plant.scenario.feeding.approach_direction, float)
+    u = u / np.linalg.norm(u)
+    rng = np.random.default_rng(seed)
+    rows = []
+    per = CameraPerception(arm=plant.arm)
+    cam = per.camera
+    for _ in range(n):
+        seat = rng.uniform([-0.01, -0.02, -0.01], [0.01, 0.02, 0.01])
+        amp = rng.uniform(0.0, 0.006 if rng.random() < 1 / 6 else 0.002)
+        amp = amp if sway_m is None else sway_m
+        script = replace(plant.person.script, head_motion=HeadMotion(
+            amplitude_m=(amp,) * 3, period_s=plant.person.script.head_motion.period_s))
+        t = float(rng.uniform(0.0, 60.0))
+        plant.reset(q0=poses["detect"], person=script)
+        plant.person.home = plant.person.home + seat
+        plant.t = t
+        # where the centring left the camera: the mouth within centred_px of the image centre
+        # (the scene is set up from the simulator's truth; the placement never reads it)
+        aim = np.array([cam.cx, cam.cy]) + params.centred_px * math.sqrt(rng.random()) * \
+            np.array([math.cos(a := rng.uniform(0, 2 * math.pi)), math.sin(a)])
+        q_c = np.array(poses["detect"], float)
+        for _ in range(4):
+            m_W = plant.person.mouth(t)
+            e = aim - project_W(cam, camera_pose(q_c, cam, plant.arm), m_W)
+            dq = np.linalg.solve(image_jacobian(cam, q_c, m_W, plant.arm), e)
+            q_c += [dq[0], dq[1], 0.0, -dq[1]]
+        d = math.radians(pp.parallax_deg)
+        stops = [q_c, q_c + [d, 0, 0, 0], q_c - [d, 0, 0, 0], q_c]
+        near, row = None, {"refused": "", "amp_mm": round(1000 * amp, 2), "tries": 0}
+        meal.mouth = None
+        for attempt in range(1 + pp.retries):
+            placer = MouthPlacer(cam, pp)
+            for i, q in enumerate(stops):
+                if i:
+                    t += meal.govern(trapezoid(stops[i - 1], q, meal.arm, meal.scale)).duration
+                t += params.ibvs_period_s / 2 if i or attempt else 0.0
+                plant.q, plant.t = np.array(q, float), t
+                plant.refresh_scene()
+                per.moved()
+                frame = plant.camera_frame()
+                truth = frame.truth["mouth_W"]          # the placement is the last view's
+                if near is None:
+                    faces = [f for f in per.vision.faces(frame) if f.eyes is not None]
+                    if not faces:
+                        break
+                    near, _ = mouth_point(cam, q, faces[0], plant.arm)
+                    meal.mouth = near
+                view = per.view(frame, q, near)
+                if view is not None:
+                    placer.add(*view)
+            if near is None:
+                row["refused"] = "no face in the centred view"
+                break
+            if attempt == 0:
+                first = placer.views[0][2] if placer.views else None
+                row["mono"] = None if first is None else \
+                    round(-1000 * float((first[0] - truth) @ u), 2)
+            out = placer.place(u, params.placement_error_mm / 1000.0)
+            deep = lambda p: None if p is None else round(-1000 * float((p - truth) @ u), 2)  # noqa: E731
+            row.update(tri=deep(out.triangulated), fused=deep(out.point), refused=out.reason,
+                       residual_px=out.residual_px, sigma_mm=out.sigma_mm, tries=attempt + 1)
+            if out.ok:
+                break
+        rows.append(row)
+    return rows
+
+
+def _p99(xs):
+    return round(float(np.percentile(np.abs(xs), 99)), 2) if len(xs) else None
+
+
+def bench_placement(plant, n: int = 340, seed: int = 0) -> dict:
+    """The placed mouth's error along the approach, each estimator alone and fused
+    (:func:`placement_samples`, four frames a sample), against ``feeding.placement_error_mm``:
+    ``verdict`` is FAIL when the fused p99 plus the calibration's residual exceeds it."""
+    from robobk.config.urdf import spoon_bowl_reach
+    from robobk.feeding.actions import load_feeding_params
+    from robobk.safety import load_safety_limits
+
+    rows = placement_samples(plant, n, seed)
+    placed = [r for r in rows if not r["refused"]]
+    out = {"samples": len(rows), "frames": 4 * len(rows), "placed": len(placed),
+           "refused": len(rows) - len(placed),
+           "refusals": sorted({r["refused"].split(":")[0] for r in rows if r["refused"]})}
+    for k in ("mono", "tri", "fused"):
+        xs = [r[k] for r in (placed if k == "fused" else rows) if r.get(k) is not None]
+        out[k] = {"p99_abs": _p99(xs), **(_spread(xs) if xs else {})}
+    residual = CALIBRATION_RESIDUAL_MM
+    term = load_feeding_params().placement_error_mm
+    f = plant.scenario.feeding
+    margin = (f.stand_off_mm - 1000 * load_safety_limits().keepout_m
+              - 1000 * spoon_bowl_reach(plant.scenario) - f.head_motion_mm)
+    p99 = out["fused"]["p99_abs"]
+    out.update({"calibration_residual_mm": residual, "placement_error_mm": term,
+                "margin_before_term_mm": round(margin, 1),
+                "margin_left_at_worst_mm": None if p99 is None else
+                round(margin - out["fused"].get("max", 0.0), 1),
+                "verdict": "FAIL" if p99 is None or p99 + residual > term else "PASS"})
+    return out
+
+
+#: the simulated camera's calibration is exact (models/camera.yaml is the render's); a
+#: calibrated real camera adds the spread ``robobk calibrate handeye`` reports
+CALIBRATION_RESIDUAL_MM = 0.0
+
+
 def bench_meal(bites=3) -> dict:
     from robobk.sim.runner import run_meal
 
@@ -289,6 +420,7 @@ def bench_vision(quick: bool = False) -> dict:
     ibvs = bench_ibvs(plant, 3, 2, [(0.0, 0.0, 0.0)]) if quick else bench_ibvs(plant)
     acc = bench_accuracy(plant, (0.2, 0.6) if quick else (0.2, 0.3, 0.4, 0.5, 0.6))
     bias = bench_depth_bias(plant)
+    placement = bench_placement(plant, 40 if quick else 340)
     meal = bench_meal(1 if quick else 3)
     return {
         "face_mouth_fps_tracking": speed["tracking"],
@@ -303,6 +435,7 @@ def bench_vision(quick: bool = False) -> dict:
         "mouth_error_px_median": acc["mouth_error_px_median"],
         "distance_error_rel_median": acc["distance_error_rel_median"],
         "mouth_depth_bias_mm": bias,
+        "placement_mm": placement,
         "render_ms_median": render["median"],
         "render_ms": render,
         "render_ms_vtk": render_vtk,

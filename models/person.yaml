@@ -6,7 +6,7 @@ person:
   name: cooperative
   description: takes every bite after a short delay, head swaying a little
   bite_delay_s: 1.5            # the spoon must be still and within bite_reach_m this long
-  bite_reach_m: 0.06
+  bite_reach_m: 0.08           # the person leans in to take a bite this far (spoon to mouth)
   # "open your mouth for the next bite": ready for it once the display has shown X4 (the
   # loaded spoon held in front of the face) for after_s, the person opens the mouth and
   # keeps it open (at most hold_open_s) until the bite; null: never (only for a spoon

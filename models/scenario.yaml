@@ -13,7 +13,7 @@ frames:
   tool: robobk::Link_tool
 
 feeding:
-  stand_off_mm: 58.0          # spoon bowl centre this far in front of the mouth point when feeding;
+  stand_off_mm: 67.0          # spoon bowl centre this far in front of the mouth point when feeding;
                               # its tip leads by 20 mm (P12 judges the whole bowl, keep-out 20 mm)
   head_motion_mm: 12.0        # the mouth may move this far towards the waiting spoon from where
                               # the camera last saw it (a head swaying 6 mm each way): the camera

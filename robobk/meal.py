@@ -57,29 +57,37 @@ class MealPlan:
     supervisor_file: str | None = None
 
 
-def check_stand_off(scenario, limits, reach_m: float, source=None) -> None:
+def check_stand_off(scenario, limits, reach_m: float, source=None,
+                    placement_error_mm: float | None = None) -> None:
     """Refuse a stand-off that lets the spoon bowl into P12's sphere while the spoon waits.
 
     P12 judges the whole bowl, so its far edge (``reach_m`` beyond the tool frame's
     origin) must stay out of the ``keepout_m`` sphere at the stand-off, even after the
-    mouth has moved ``feeding.head_motion_mm`` towards the spoon: the camera does not see
-    the face in the last centimetres of the approach, so the hold cannot back off.
+    mouth has moved ``feeding.head_motion_mm`` towards the spoon (the camera does not see
+    the face in the last centimetres of the approach, so the hold cannot back off) and the
+    mouth was placed ``feeding.placement_error_mm`` too deep (the measured p99 of the
+    placement from pixels, plus the calibration's residual; ``None``: the configured value
+    of ``models/supervisor.yaml``).
 
     >>> from dataclasses import replace
     >>> from robobk.config.scenario import default_scenario
     >>> from robobk.safety import SafetyLimits
     >>> sc = default_scenario()
-    >>> check_stand_off(sc, SafetyLimits(), 0.0238)        # 58 mm > 20 + 23.8 + 12 mm: fine
+    >>> check_stand_off(sc, SafetyLimits(), 0.0238, placement_error_mm=8.0)  # 64 > 20 + 23.8 + 12 + 8
     >>> still = replace(sc, feeding=replace(sc.feeding, stand_off_mm=50.0, head_motion_mm=0.0))
-    >>> check_stand_off(still, SafetyLimits(), 0.0238)     # a head that never moves: 50 mm
-    >>> check_stand_off(replace(sc, feeding=replace(sc.feeding, stand_off_mm=50.0)),
-    ...                 SafetyLimits(), 0.0238)
+    >>> check_stand_off(still, SafetyLimits(), 0.0238, placement_error_mm=6.0)  # a still head: 50 mm
+    >>> check_stand_off(replace(sc, feeding=replace(sc.feeding, stand_off_mm=58.0)),
+    ...                 SafetyLimits(), 0.0238, placement_error_mm=8.0)
     Traceback (most recent call last):
     ...
     robobk.errors.DataFileError: models/scenario.yaml, key feeding.stand_off_mm: expected ...
     """
     f = scenario.feeding
-    need_m = limits.keepout_m + reach_m + f.head_motion_mm / 1000.0
+    if placement_error_mm is None:
+        from .feeding.actions import load_feeding_params
+        placement_error_mm = load_feeding_params().placement_error_mm
+    need_m = (limits.keepout_m + reach_m + f.head_motion_mm / 1000.0
+              + placement_error_mm / 1000.0)
     if f.stand_off_mm / 1000.0 > need_m:
         return
     raise DataFileError(source or "models/scenario.yaml", "key feeding.stand_off_mm",
@@ -87,7 +95,9 @@ def check_stand_off(scenario, limits, reach_m: float, source=None) -> None:
                         f", safety.keepout_m) plus the spoon bowl's reach from its centre "
                         f"({reach_m * 1000:.1f} mm, models/robobk.urdf) plus the head's motion "
                         f"towards the waiting spoon ({f.head_motion_mm:g} mm, "
-                        f"feeding.head_motion_mm): more than {need_m * 1000:.1f} mm",
+                        f"feeding.head_motion_mm) plus the placed mouth's error "
+                        f"({placement_error_mm:g} mm, feeding.placement_error_mm): more than "
+                        f"{need_m * 1000:.1f} mm",
                         f"{f.stand_off_mm:g} mm",
                         hint="the bowl would come inside the sphere while the spoon waits")
 
@@ -123,7 +133,7 @@ def plan_meal(bites: int, scenario=None, net_path=None, supervisor_path=None, *,
     limits = load_safety_limits(supervisor_path)
     check_supervisor_file(net, config, params, limits, supervisor_path)
     reach = spoon_bowl_reach(sc)
-    check_stand_off(sc, limits, reach, scenario)
+    check_stand_off(sc, limits, reach, scenario, params.placement_error_mm)
     poses = load_poses(scenario=sc)
     return MealPlan(bites=bites, net=net, net_file=net_file, scenario=sc,
                     scenario_file=None if scenario is None else str(scenario), poses=poses,

@@ -46,6 +46,7 @@ from ..kinematics import default_arm, inverse, spoon_position
 from ..motion import JointTrajectory, cartesian_line, trapezoid
 from ..config.urdf import spoon_bowl_reach
 from ..supervisor.core import Action
+from ..vision.triangulate import PlacementParams
 
 __all__ = ["FeedingParams", "Meal", "feeding_actions", "load_feeding_params", "spoon_bowl_reach"]
 
@@ -76,6 +77,10 @@ class FeedingParams:
     near_face_speed_mps: Annotated[float, Field(gt=0, le=1.0)] = 0.03
     via_deg: tuple[float, float, float, float] = (-30.0, 110.0, -110.0, 0.0)
     approach_lost_checks: int = 3     # checks (every ibvs_period_s) without the face that pause the approach
+    # the placed mouth's error bound (mm, along the approach): the measured p99 of the fused
+    # placement plus the calibration's residual; the pre-run stand-off check adds it to its sum
+    placement_error_mm: Annotated[float, Field(gt=0, le=50.0)] = 8.0
+    placement: PlacementParams = field(default_factory=PlacementParams)
 
     def __post_init__(self):
         for k in ("ibvs_gain_rad_per_px", "ibvs_period_s", "centred_px", "sweep_dwell_s",
@@ -105,6 +110,7 @@ class Meal:
     spoon_reach_m: float | None = None    # the bowl's farthest point from its centre (None: URDF)
     perception: object = None             # face(frame, q), food(frame, q); None: the simulated sensor
     faces_lost: int = 0                   # approaches paused because the face was lost
+    placement: object = None              # the last robobk.vision.triangulate.Placement
 
     def __post_init__(self):
         self.arm = self.arm or default_arm()
@@ -334,16 +340,23 @@ class SearchFace(_Moves):
                                   getattr(self.meal.perception, "camera", None), self.meal.arm)
         self._ibvs = False
         self._next_t = 0.0
+        self._parallax = None
         return [self.route("detect")]
 
     def done(self, ctx):
-        self._ibvs = True
-        self._search.arrived(ctx.now())          # the sweep's dwell counts from the arrival
         moved = getattr(self.meal.perception, "moved", None)
         if moved is not None:
             moved()                              # the face is where the camera now looks
+        if self._parallax is not None:
+            self._parallax["arrived"] = ctx.now()     # a view from a frame taken after this
+            return
+        self._ibvs = True
+        self._search.arrived(ctx.now())          # the sweep's dwell counts from the arrival
 
     def tick(self, ctx):
+        if self._parallax is not None:
+            self._parallax_tick(ctx)
+            return
         if not self._ibvs or self.moving or ctx.now() < self._next_t:
             return
         now = ctx.now()
@@ -356,11 +369,76 @@ class SearchFace(_Moves):
             self.meal.face = det
             self.meal.mouth = np.asarray(det.position_W, dtype=float)   # the governor's too
             self._ibvs = False
+            if getattr(self.meal.perception, "view", None) is not None:
+                self._start_parallax(ctx, q, det)      # the mouth placed from several views
+                return
             ctx.emit("u4", offset_px=list(det.offset_px))
             return
         if target is not None:   # a sweep angle, or an IBVS step (none when centred: the
             self._queue = [self.to_joints(target)]       # arm does not chase the head's sway)
             self._next(ctx)
+
+
+    # -- the mouth placed from the arm's own motion (robobk.vision.triangulate) -------------
+    def _start_parallax(self, ctx, q, det):
+        """Views of the mouth from the centred pose, with joint 1 turned + and − parallax_deg
+        (the camera moves sideways by the arm's known motion) and back at the centred pose;
+        then :meth:`_placed`."""
+        from ..vision.triangulate import MouthPlacer
+
+        p = self.meal.params.placement
+        d = math.radians(p.parallax_deg)
+        stops = []
+        for s in (1.0, -1.0, 0.0):          # and back: a fourth view, the approach's start pose
+            t = np.array(q, float)
+            t[0] += s * d
+            stops.append(np.clip(t, self.meal.arm.lower, self.meal.arm.upper))
+        tries = 0 if self._parallax is None else self._parallax["tries"] + 1
+        self._parallax = {"placer": MouthPlacer(self.meal.perception.camera, p), "det": det,
+                          "stops": stops, "arrived": ctx.now(), "misses": 0, "tries": tries}
+
+    def _parallax_tick(self, ctx):
+        px = self._parallax
+        if self.moving or px["arrived"] is None:
+            return
+        frame = ctx.plant.camera_frame()
+        if frame is None or frame.time < px["arrived"] - 1e-9 or frame.time == px.get("frame_t"):
+            return                                   # a frame from before the arm stopped, or seen
+        px["frame_t"] = frame.time
+        q = _q(ctx)
+        view = self.meal.perception.view(frame, q, self.meal.mouth)
+        if view is None:
+            px["misses"] += 1
+            if px["misses"] < self.meal.params.approach_lost_checks:
+                return
+        else:
+            px["placer"].add(*view)
+        px["misses"], px["arrived"] = 0, None
+        if px["stops"]:
+            self._queue = [self.to_joints(px["stops"].pop(0))]
+            self._next(ctx)
+            return
+        self._placed(ctx)
+
+    def _placed(self, ctx):
+        meal, px = self.meal, self._parallax
+        f = meal.scenario.feeding
+        out = px["placer"].place(f.approach_direction, meal.params.placement_error_mm / 1000.0)
+        meal.placement = out
+        if not out.ok and px["tries"] < meal.params.placement.retries:
+            self._start_parallax(ctx, _q(ctx), px["det"])     # once more (the head moved?)
+            return
+        self._parallax = None
+        if not out.ok:
+            # the bound cannot be met: the approach does not start
+            ctx.emit("u10", reason=f"mouth not placed within feeding.placement_error_mm: {out.reason}",
+                     placement=out.to_dict())
+            return
+        from dataclasses import replace as _replace
+
+        meal.face = _replace(px["det"], position_W=tuple(float(x) for x in out.point))
+        meal.mouth = np.asarray(out.point, dtype=float)
+        ctx.emit("u4", offset_px=list(px["det"].offset_px), placement=out.to_dict())
 
 
 def _feed_points(meal):

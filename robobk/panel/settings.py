@@ -8,7 +8,8 @@ The limits are read from the same data the verification and the governor use:
   ``models/supervisor.yaml``, below P12's ``safety.max_speed_near_face_mps``);
 - ``stand_off_mm``: beyond P12's keep-out sphere (``safety.keepout_m``) plus the spoon
   bowl's reach from its centre (the tool's collision box in the URDF) plus the head's
-  motion towards the waiting spoon (``feeding.head_motion_mm``), and within the person's
+  motion towards the waiting spoon (``feeding.head_motion_mm``) plus the placed mouth's
+  error bound (``feeding.placement_error_mm``), and within the person's
   bite reach (``bite_reach_m`` of the person script);
 - ``eye_distance_mm``: the person's own distance between the eye centres (close to a
   spectacle prescription's pupillary distance), within ``settings.eye_distance_mm`` of
@@ -48,6 +49,7 @@ def envelope(asm, panel_cfg) -> dict:
     gov = asm.params.near_face_speed_mps * 1000.0
     reach_person = getattr(asm.person, "bite_reach_m", None)
     head = meal.scenario.feeding.head_motion_mm
+    placed = meal.params.placement_error_mm
     eye_lo, eye_hi = panel_cfg.settings.eye_distance_mm
     return {
         "bites": {"min": 1, "max": panel_cfg.settings.max_bites, "step": 1,
@@ -57,12 +59,13 @@ def envelope(asm, panel_cfg) -> dict:
             "why": (f"at most the near-face governor's {gov:g} mm/s (models/supervisor.yaml "
                     f"feeding.near_face_speed_mps; P12 allows {lim.max_speed_near_face_mps * 1000:g})")},
         "stand_off_mm": {
-            "min": round((lim.keepout_m + meal.spoon_reach_m) * 1000.0 + head, 1),
+            "min": round((lim.keepout_m + meal.spoon_reach_m) * 1000.0 + head + placed, 1),
             "min_exclusive": True,
             "max": None if reach_person is None else round(reach_person * 1000.0, 1), "step": 1,
             "why": (f"beyond P12's keep-out ({lim.keepout_m * 1000:g} mm) plus the bowl's reach "
                     f"({meal.spoon_reach_m * 1000:.1f} mm) plus the head's motion ({head:g} mm, "
-                    f"feeding.head_motion_mm), within the person's bite reach"
+                    f"feeding.head_motion_mm) plus the placed mouth's error ({placed:g} mm, "
+                    f"feeding.placement_error_mm), within the person's bite reach"
                     + ("" if reach_person is None else f" ({reach_person * 1000:g} mm)"))},
         "eye_distance_mm": {
             "min": eye_lo, "max": eye_hi, "step": 0.5,
@@ -134,7 +137,8 @@ def apply_settings(asm, panel_cfg, place: str, values: dict) -> tuple[bool, str 
 
         scenario = replace(meal.scenario, feeding=replace(meal.scenario.feeding, **fe))
         try:                       # the very check every meal passes before it runs
-            check_stand_off(scenario, asm.limits, meal.spoon_reach_m)
+            check_stand_off(scenario, asm.limits, meal.spoon_reach_m,
+                            placement_error_mm=meal.params.placement_error_mm)
         except DataFileError as exc:
             return False, f"stand_off_mm {scenario.feeding.stand_off_mm:g} refused: expected {exc.expected}"
         meal.scenario = scenario

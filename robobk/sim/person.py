@@ -137,7 +137,7 @@ class PersonScript:
     name: str = "cooperative"
     description: str = ""
     bite_delay_s: float = 1.5
-    bite_reach_m: float = 0.06
+    bite_reach_m: float = 0.08
     mouth_open_within_m: float = 0.15   # the mouth opens for a loaded spoon this near
     open_mouth_for_bite: Optional[MouthCue] = field(default_factory=MouthCue)  # None: never
     head_motion: HeadMotion = field(default_factory=HeadMotion)

@@ -146,6 +146,48 @@ class CameraPerception:
         return FaceDetection(seen.u, seen.v, seen.offset_px, float(depth),
                              tuple(float(x) for x in p), seen.mouth_open)
 
+    def view(self, frame, q, near_W, radius_px: float = 80.0):
+        """One view of the mouth for :class:`~robobk.vision.triangulate.MouthPlacer`:
+        ``(X_WC, mouth pixel, the mouth placed from this view's eye spacing)`` or ``None``.
+
+        The face is the detection nearest where ``near_W`` (the mouth placed so far) projects
+        at ``q``, within ``radius_px``; it is read again in the image of a camera turned to
+        look straight at it (:func:`~robobk.vision.triangulate.rectifying_homography`), which
+        removes the wide-angle stretch that would move the mouth landmark with the view.
+        """
+        import cv2
+
+        from .face import FaceParams, MeshFaceDetector
+        from .triangulate import map_back, rectifying_homography
+
+        self._count(frame)
+        if frame is None or getattr(frame, "image", None) is None:
+            return None
+        cam = self.vision.camera
+        seen = self.vision.predicted_pixel(q, near_W)
+        if seen is None:
+            return None
+        faces = [f for f in self.vision.faces(frame) if f.eyes is not None
+                 and np.hypot(f.mouth[0] - seen[0], f.mouth[1] - seen[1]) <= radius_px]
+        if not faces:
+            return None
+        face = min(faces, key=lambda f: np.hypot(f.mouth[0] - seen[0], f.mouth[1] - seen[1]))
+        if getattr(self, "_rect_detector", None) is None:
+            from dataclasses import replace
+            self._rect_detector = MeshFaceDetector(replace(self.vision.params.face, track=False)) \
+                if isinstance(self.vision.detector, MeshFaceDetector) else None
+        uv, eyes = np.asarray(face.mouth, float), np.asarray(face.eyes, float)
+        if self._rect_detector is not None:
+            H = rectifying_homography(cam, (uv + eyes) / 2)
+            warped = cv2.warpPerspective(np.ascontiguousarray(frame.image), H, (cam.width, cam.height))
+            again = [f for f in self._rect_detector.detect(warped, fx=cam.fx)
+                     if f.eyes is not None and np.hypot(*(map_back(H, f.mouth) - uv)) <= radius_px / 4]
+            if not again:
+                return None
+            uv = map_back(H, again[0].mouth)
+        p, _ = mouth_point(cam, q, face, self.arm)
+        return camera_pose(q, cam, self.arm), uv, p
+
     def food(self, frame, q):
         self._count(frame)
         det = self.vision.food(frame, q, self.bowl_W, self.vision.params.food.bowl_radius_m)
