@@ -17,7 +17,7 @@ Examples
 --------
 >>> plan = plan_meal(bites=1)
 >>> plan.net.name, plan.scenario.feeding.stand_off_mm, round(plan.spoon_reach_m, 4)
-('feeding', 58.0, 0.0238)
+('feeding', 67.0, 0.0238)
 >>> from robobk.plants.ideal import IdealPlant
 >>> a = assemble(plan, IdealPlant(q0=plan.poses["home"]))
 >>> a.supervisor.place, a.meal.bites

@@ -79,7 +79,7 @@ class FeedingParams:
     approach_lost_checks: int = 3     # checks (every ibvs_period_s) without the face that pause the approach
     # the placed mouth's error bound (mm, along the approach): the measured p99 of the fused
     # placement plus the calibration's residual; the pre-run stand-off check adds it to its sum
-    placement_error_mm: Annotated[float, Field(gt=0, le=50.0)] = 8.0
+    placement_error_mm: Annotated[float, Field(gt=0, le=50.0)] = 10.0
     placement: PlacementParams = field(default_factory=PlacementParams)
 
     def __post_init__(self):

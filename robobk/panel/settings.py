@@ -28,9 +28,9 @@ Examples
 >>> from robobk.panel.config import load_panel_config
 >>> asm = assemble(plant="ideal", bites=2)
 >>> apply_settings(asm, load_panel_config(), "X0", {"stand_off_mm": 40.0})[1][:45]
-'stand_off_mm 40 refused: expected more than 5'
+'stand_off_mm 40 refused: expected more than 6'
 >>> apply_settings(asm, load_panel_config(), "X0", {"bites": 4})
-(True, {'bites': 4, 'approach_speed_mm_s': 30.0, 'stand_off_mm': 58.0, 'eye_distance_mm': None})
+(True, {'bites': 4, 'approach_speed_mm_s': 30.0, 'stand_off_mm': 67.0, 'eye_distance_mm': None})
 """
 
 from __future__ import annotations

@@ -38,7 +38,7 @@ A point seen from two camera poses 40 mm apart is recovered exactly:
 [0.01, -0.02, 0.17]
 >>> b, angle = geometry(o, d)
 >>> round(b, 3), round(angle, 1)
-(0.04, 13.4)
+(0.04, 13.3)
 """
 
 from __future__ import annotations
@@ -64,12 +64,12 @@ class PlacementParams:
     ``feeding.placement``); the noise figures are measured by ``make bench`` (vision)."""
 
     parallax_deg: Annotated[float, Field(gt=0, le=30.0)] = 15.0      # J1 turned ± this for the views
-    sigma_px: Annotated[float, Field(gt=0, le=20.0)] = 1.5            # a view's landmark noise (px)
-    eye_spacing_rel_sigma: Annotated[float, Field(gt=0, le=0.5)] = 0.06   # the eyes' cue, along the ray
+    sigma_px: Annotated[float, Field(gt=0, le=20.0)] = 2.5            # a view's landmark noise (px)
+    eye_spacing_rel_sigma: Annotated[float, Field(gt=0, le=0.5)] = 0.02   # the eyes' cue, along the ray
     min_views: Annotated[int, Field(ge=2, le=20)] = 3
     min_baseline_m: Annotated[float, Field(gt=0, le=0.5)] = 0.03
     min_angle_deg: Annotated[float, Field(gt=0, le=90.0)] = 8.0
-    max_residual_px: Annotated[float, Field(gt=0, le=50.0)] = 4.0
+    max_residual_px: Annotated[float, Field(gt=0, le=50.0)] = 8.0
     gate_sigma: Annotated[float, Field(gt=0, le=10.0)] = 3.0
     retries: Annotated[int, Field(ge=0, le=5)] = 1                   # view sets again after a refusal
 

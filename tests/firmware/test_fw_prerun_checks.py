@@ -13,9 +13,9 @@ def test_run_refuses_a_stand_off_inside_the_keep_out_sphere_before_any_frame(sim
     models = tmp_path / "models"
     shutil.copytree(MODELS_DIR, models)
     sc = models / "scenario.yaml"
-    assert "stand_off_mm: 58.0" in sc.read_text()
+    assert "stand_off_mm: 67.0" in sc.read_text()
     # the bowl's centre is outside P12's sphere at 40 mm, its far corner would be inside
-    sc.write_text(sc.read_text().replace("stand_off_mm: 58.0", "stand_off_mm: 40.0"))
+    sc.write_text(sc.read_text().replace("stand_off_mm: 67.0", "stand_off_mm: 40.0"))
 
     rc_sim = main(["simulate", "--bites", "1", "--scenario", str(sc), "--no-camera",
                    "--out", str(tmp_path / "sim")])

@@ -106,7 +106,7 @@ def test_a_stricter_supervisor_file_is_accepted(tmp_path, capsys):
 
 
 SCENARIO_CASES = {
-    "stand-off NaN": (r"stand_off_mm: 58.0", "stand_off_mm: .nan", ["feeding.stand_off_mm", "a finite number"]),
+    "stand-off NaN": (r"stand_off_mm: 67.0", "stand_off_mm: .nan", ["feeding.stand_off_mm", "a finite number"]),
     "speed infinite": (r"linear_speed_mm_s: 30.0", "linear_speed_mm_s: .inf", ["linear_speed_mm_s"]),
     "direction NaN": (r"approach_direction: \[-1.0, 0.0, 0.0\]", "approach_direction: [-1.0, .nan, 0.0]",
                       ["approach_direction.1", "a finite number"]),

@@ -126,10 +126,10 @@ def test_a_stand_off_inside_the_keep_out_sphere_is_refused_before_the_run(tmp_pa
     models = tmp_path / "models"
     shutil.copytree(MODELS, models)
     sc = models / "scenario.yaml"
-    assert "stand_off_mm: 58.0" in sc.read_text()
+    assert "stand_off_mm: 67.0" in sc.read_text()
     # 40 mm: the bowl's centre is outside the 20 mm sphere, but its far corner (23.8 mm from
     # the centre, models/robobk.urdf) would be inside
-    sc.write_text(sc.read_text().replace("stand_off_mm: 58.0", "stand_off_mm: 40.0"))
+    sc.write_text(sc.read_text().replace("stand_off_mm: 67.0", "stand_off_mm: 40.0"))
     code, out = simulate(capsys, "--bites", "1", "--scenario", str(sc), "--no-camera",
                          "--out", str(tmp_path / "run"))
     assert code == 2 and "feeding.stand_off_mm" in out.err and "keep-out" in out.err

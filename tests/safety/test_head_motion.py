@@ -39,24 +39,48 @@ def test_the_configured_stand_off_covers_keep_out_bowl_and_head_motion():
     plan = plan_meal(1)
     f, lim = plan.scenario.feeding, plan.limits
     assert f.head_motion_mm >= 2 * 5.5          # the campaign's largest sway, both ways
-    assert f.stand_off_mm / 1000 > lim.keepout_m + plan.spoon_reach_m + f.head_motion_mm / 1000
+    assert f.stand_off_mm / 1000 > (lim.keepout_m + plan.spoon_reach_m + f.head_motion_mm / 1000
+                                    + plan.params.placement_error_mm / 1000)
 
 
-@pytest.mark.parametrize("stand_off_mm, head_motion_mm, refused", [
-    (50.0, 0.0, False),     # a head that never moves: the bowl's reach and the sphere suffice
-    (50.0, 12.0, True),     # the seed's stand-off: the head's 12 mm bring the bowl inside
-    (55.0, 12.0, True),
-    (58.0, 12.0, False),
+@pytest.mark.parametrize("stand_off_mm, head_motion_mm, placement_mm, refused", [
+    (50.0, 0.0, 0.0, False),   # a head that never moves, a mouth placed exactly: the reach suffices
+    (50.0, 12.0, 0.0, True),   # the seed's stand-off: the head's 12 mm bring the bowl inside
+    (55.0, 12.0, 0.0, True),
+    (58.0, 12.0, 0.0, False),
+    (58.0, 12.0, 10.0, True),  # ... and the placed mouth's error takes what was left
+    (67.0, 12.0, 10.0, False),
 ])
 def test_a_stand_off_that_does_not_cover_the_head_motion_is_refused(stand_off_mm, head_motion_mm,
-                                                                     refused):
+                                                                     placement_mm, refused):
     sc = default_scenario()
     sc = replace(sc, feeding=replace(sc.feeding, stand_off_mm=stand_off_mm,
                                      head_motion_mm=head_motion_mm))
     reach = plan_meal(1).spoon_reach_m
     if refused:
         with pytest.raises(DataFileError) as exc:
-            check_stand_off(sc, load_safety_limits(), reach)
+            check_stand_off(sc, load_safety_limits(), reach, placement_error_mm=placement_mm)
         assert "feeding.stand_off_mm" in str(exc.value) and "head_motion_mm" in str(exc.value)
+        assert "feeding.placement_error_mm" in str(exc.value)
     else:
-        check_stand_off(sc, load_safety_limits(), reach)       # accepted: no error
+        check_stand_off(sc, load_safety_limits(), reach, placement_error_mm=placement_mm)
+
+
+def test_the_configured_placement_error_is_in_the_pre_run_sum(tmp_path):
+    # the stand-off of models/scenario.yaml covers the configured bound; a larger bound (a
+    # placement measured worse) refuses the same stand-off before anything moves
+    plan = plan_meal(1)
+    f = plan.scenario.feeding
+    need = 1000 * (plan.limits.keepout_m + plan.spoon_reach_m) + f.head_motion_mm
+    assert need < f.stand_off_mm <= need + plan.params.placement_error_mm + 2.0
+    from robobk.config.paths import SUPERVISOR_FILE
+
+    import re
+
+    text = SUPERVISOR_FILE.read_text()
+    worse = tmp_path / "supervisor.yaml"
+    worse.write_text(re.sub(r"placement_error_mm: [0-9.]+", "placement_error_mm: 20.0", text, count=1))
+    with pytest.raises(DataFileError) as exc:
+        plan_meal(1, supervisor_path=worse)
+    assert "feeding.stand_off_mm" in str(exc.value) and "placement_error_mm (" not in str(exc.value)
+    assert "20 mm, feeding.placement_error_mm" in str(exc.value)

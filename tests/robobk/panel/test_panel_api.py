@@ -110,11 +110,11 @@ def test_settings_stay_inside_the_verified_envelope(tmp_path):
 
 def _settings(server):
     got = server.get("/api/settings").json()
-    assert got["values"] == {"bites": 2, "approach_speed_mm_s": 30.0, "stand_off_mm": 58.0,
+    assert got["values"] == {"bites": 2, "approach_speed_mm_s": 30.0, "stand_off_mm": 67.0,
                              "eye_distance_mm": None}         # the simulated sensor: no eyes
     assert got["limits"]["eye_distance_mm"]["min"] == 45.0
     lim = got["limits"]
-    assert lim["approach_speed_mm_s"]["max"] == 30.0 and lim["stand_off_mm"]["min"] == 55.8
+    assert lim["approach_speed_mm_s"]["max"] == 30.0 and lim["stand_off_mm"]["min"] == 65.8
     for body, words in [({"stand_off_mm": 40}, "keep-out"),
                         ({"approach_speed_mm_s": 45}, "governor"),
                         ({"bites": 0}, "at least 1"), ({"bites": 2.5}, "whole number"),
@@ -122,13 +122,13 @@ def _settings(server):
                         ({"eye_distance_mm": 60}, "simulated sensor")]:
         r = httpx.put(server.url + "/api/settings", json=body, headers=server.headers())
         assert r.status_code == 422 and words in r.json()["reason"], (body, r.text)
-    r = httpx.put(server.url + "/api/settings", json={"bites": 3, "stand_off_mm": 59.0},
+    r = httpx.put(server.url + "/api/settings", json={"bites": 3, "stand_off_mm": 68.0},
                   headers=server.headers())
-    assert r.status_code == 200 and r.json()["values"]["stand_off_mm"] == 59.0
+    assert r.status_code == 200 and r.json()["values"]["stand_off_mm"] == 68.0
     assert server.state()["bites_requested"] == 3
     logged = [r for r in server.records() if r["kind"] == "panel" and r["what"] == "settings"]
     assert [r["ok"] for r in logged] == [False] * 6 + [True]
-    assert logged[-1]["values"]["stand_off_mm"] == 59.0 and "keep-out" in logged[0]["reason"]
+    assert logged[-1]["values"]["stand_off_mm"] == 68.0 and "keep-out" in logged[0]["reason"]
     server.post("/api/events", {"signal": "u1"})
     server.wait(lambda st: st["place"] != "X0", what="leaving X0")
     r = httpx.put(server.url + "/api/settings", json={"bites": 4}, headers=server.headers())

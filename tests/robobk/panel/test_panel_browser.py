@@ -90,7 +90,7 @@ def test_pause_then_resume(server, page):
     page.goto(server.url + "/")
     # the settings form shows the meal's values; a meal on the simulated sensor has no eye
     # spacing to set, so that field is not offered
-    expect(page.get_by_label("Stand-off (mm)")).to_have_value("58", timeout=WAIT)
+    expect(page.get_by_label("Stand-off (mm)")).to_have_value("67", timeout=WAIT)
     expect(page.get_by_label("Eye spacing (mm)")).to_be_hidden()
     button(page, "Start meal").click()
     expect(status(page)).to_have_text(re.compile(r"^X[1-6] "), timeout=WAIT)
