@@ -373,14 +373,18 @@ def bench_placement(plant, n: int = 340, seed: int = 0) -> dict:
     from robobk.feeding.actions import load_feeding_params
     from robobk.safety import load_safety_limits
 
+    from collections import Counter
+
     rows = placement_samples(plant, n, seed)
     placed = [r for r in rows if not r["refused"]]
     out = {"samples": len(rows), "frames": 4 * len(rows), "placed": len(placed),
            "refused": len(rows) - len(placed),
-           "refusals": sorted({r["refused"].split(":")[0] for r in rows if r["refused"]})}
+           "refusals": dict(Counter(r["refused"].split(":")[0] for r in rows if r["refused"]))}
     for k in ("mono", "tri", "fused"):
         xs = [r[k] for r in (placed if k == "fused" else rows) if r.get(k) is not None]
-        out[k] = {"p99_abs": _p99(xs), **(_spread(xs) if xs else {})}
+        spread = _spread(xs) if xs else {}
+        spread["samples"] = spread.pop("frames", 0)
+        out[k] = {"p99_abs": _p99(xs), **spread}
     residual = CALIBRATION_RESIDUAL_MM
     term = load_feeding_params().placement_error_mm
     f = plant.scenario.feeding
