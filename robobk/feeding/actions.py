@@ -348,7 +348,7 @@ class SearchFace(_Moves):
         if moved is not None:
             moved()                              # the face is where the camera now looks
         if self._parallax is not None:
-            self._parallax["arrived"] = ctx.now()     # a view from a frame taken after this
+            self._parallax["after"] = _frame_time(ctx)   # a view from a frame newer than this
             return
         self._ibvs = True
         self._search.arrived(ctx.now())          # the sweep's dwell counts from the arrival
@@ -395,16 +395,16 @@ class SearchFace(_Moves):
             stops.append(np.clip(t, self.meal.arm.lower, self.meal.arm.upper))
         tries = 0 if self._parallax is None else self._parallax["tries"] + 1
         self._parallax = {"placer": MouthPlacer(self.meal.perception.camera, p), "det": det,
-                          "stops": stops, "arrived": ctx.now(), "misses": 0, "tries": tries}
+                          "stops": stops, "after": _frame_time(ctx), "misses": 0, "tries": tries}
 
     def _parallax_tick(self, ctx):
         px = self._parallax
-        if self.moving or px["arrived"] is None:
+        if self.moving or px["after"] is None:
             return
         frame = ctx.plant.camera_frame()
-        if frame is None or frame.time < px["arrived"] - 1e-9 or frame.time == px.get("frame_t"):
+        if frame is None or frame.time <= px["after"]:
             return                                   # a frame from before the arm stopped, or seen
-        px["frame_t"] = frame.time
+        px["after"] = frame.time
         q = _q(ctx)
         view = self.meal.perception.view(frame, q, self.meal.mouth)
         if view is None:
@@ -413,7 +413,7 @@ class SearchFace(_Moves):
                 return
         else:
             px["placer"].add(*view)
-        px["misses"], px["arrived"] = 0, None
+        px["misses"], px["after"] = 0, None
         if px["stops"]:
             self._queue = [self.to_joints(px["stops"].pop(0))]
             self._next(ctx)
@@ -439,6 +439,13 @@ class SearchFace(_Moves):
         meal.face = _replace(px["det"], position_W=tuple(float(x) for x in out.point))
         meal.mouth = np.asarray(out.point, dtype=float)
         ctx.emit("u4", offset_px=list(px["det"].offset_px), placement=out.to_dict())
+
+
+def _frame_time(ctx) -> float:
+    """The time of the camera's latest frame (the camera's own clock: a view is taken from a
+    newer frame than the one there when the arm stopped); -inf when there is none."""
+    frame = ctx.plant.camera_frame()
+    return -math.inf if frame is None else float(frame.time)
 
 
 def _feed_points(meal):

@@ -157,7 +157,7 @@ class CameraPerception:
         """
         import cv2
 
-        from .face import FaceParams, MeshFaceDetector
+        from .face import MeshFaceDetector
         from .triangulate import map_back, rectifying_homography
 
         self._count(frame)
@@ -167,8 +167,8 @@ class CameraPerception:
         seen = self.vision.predicted_pixel(q, near_W)
         if seen is None:
             return None
-        faces = [f for f in self.vision.faces(frame) if f.eyes is not None
-                 and np.hypot(f.mouth[0] - seen[0], f.mouth[1] - seen[1]) <= radius_px]
+        faces = [f for f in self.vision.faces(frame)
+                 if np.hypot(f.mouth[0] - seen[0], f.mouth[1] - seen[1]) <= radius_px]
         if not faces:
             return None
         face = min(faces, key=lambda f: np.hypot(f.mouth[0] - seen[0], f.mouth[1] - seen[1]))
@@ -176,12 +176,13 @@ class CameraPerception:
             from dataclasses import replace
             self._rect_detector = MeshFaceDetector(replace(self.vision.params.face, track=False)) \
                 if isinstance(self.vision.detector, MeshFaceDetector) else None
-        uv, eyes = np.asarray(face.mouth, float), np.asarray(face.eyes, float)
+        uv = np.asarray(face.mouth, float)
         if self._rect_detector is not None:
-            H = rectifying_homography(cam, (uv + eyes) / 2)
+            centre = uv if face.eyes is None else (uv + np.asarray(face.eyes, float)) / 2
+            H = rectifying_homography(cam, centre)
             warped = cv2.warpPerspective(np.ascontiguousarray(frame.image), H, (cam.width, cam.height))
             again = [f for f in self._rect_detector.detect(warped, fx=cam.fx)
-                     if f.eyes is not None and np.hypot(*(map_back(H, f.mouth) - uv)) <= radius_px / 4]
+                     if np.hypot(*(map_back(H, f.mouth) - uv)) <= radius_px / 4]
             if not again:
                 return None
             uv = map_back(H, again[0].mouth)
