@@ -65,18 +65,21 @@ feeding:
   approach_lost_checks: 3      # approach: this many checks (ibvs_period_s apart) without the face,
                                # where the camera should see it, stop the arm and pause (u10)
   placement_error_mm: 10.0     # the placed mouth's error bound along the approach: the measured
-                               # p99 of the fused placement (make bench, vision: placement_mm) plus
-                               # the calibration's residual (0 for the simulated camera); the pre-run
-                               # check adds it to keep-out + bowl reach + head motion
+                               # p99 of the fused placement (make bench, vision: placement_mm, 7.75
+                               # at 100 samples) plus the calibration's residual (0 for the simulated
+                               # camera); the pre-run check adds it to keep-out + bowl reach + head
+                               # motion (docs/vision.md)
   placement:                   # the mouth placed from views along the arm's own motion
-    parallax_deg: 15.0         # after centring, J1 turns + and - this: views 50 mm apart
-    sigma_px: 2.5              # a view's mouth-pixel noise (px), the head's sway included
-    eye_spacing_rel_sigma: 0.02  # the eyes' cue along the ray (measured; see below)
+    parallax_deg: 15.0         # after centring, J1 turns + and - this and back: views 47-51 mm apart
+    sigma_px: 2.5              # a view's mouth-pixel noise (px), the head's sway included (measured)
+    eye_spacing_rel_sigma: 0.02  # the eyes' cue along its ray, of the range (measured on the
+                               # simulated person; 0.06 for an adult whose own spacing is not set)
     min_views: 3               # fewer good views: the approach does not start (u10)
     min_baseline_m: 0.03       # refused below this baseline ...
     min_angle_deg: 8.0         # ... or this angle between the rays
     max_residual_px: 8.0       # a view this far from the triangulated mouth: refused
-    gate_sigma: 3.0            # triangulation and eye spacing this many sigma apart: refused
+    gate_sigma: 3.0            # triangulated and eye-spacing mouths this many sigma apart: refused
+    retries: 1                 # a refused set is viewed again this many times before the pause
 
 # Runtime safety properties P10-P13 (shared/spec/feeding-net.md), checked by the plant at every
 # simulation step (read by robobk.safety.load_safety_limits); a breach fails the run.
