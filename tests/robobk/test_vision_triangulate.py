@@ -234,3 +234,20 @@ def test_a_placement_that_cannot_meet_the_bound_pauses_before_the_approach(perce
     assert "feeding.placement_error_mm" in data["reason"] and words in data["reason"]
     assert len(p.views) == 8                     # tried twice (one retry), then paused
     assert not meal.placement.ok
+
+
+def test_rendered_placements_stay_within_the_configured_bound():
+    # the vision benchmark's measurement (benchmarks/vision.py, 340 samples there) at a small
+    # size: the face search's four views rendered by the Drake camera over the campaign's seat
+    # range and sway, read by the detectors
+    from benchmarks.vision import placement_samples
+    from robobk.plants.drake import DrakePlant
+
+    params = load_feeding_params()
+    rows = placement_samples(DrakePlant(q0=DETECT), 8, seed=5)
+    placed = [r for r in rows if not r["refused"]]
+    assert len(placed) >= 6, rows
+    for r in placed:
+        assert None not in (r["mono"], r["tri"], r["fused"]), r
+        assert abs(r["fused"]) <= params.placement_error_mm, r
+        assert r["residual_px"] <= params.placement.max_residual_px
