@@ -12,7 +12,7 @@ and the widest angle between the rays).
 
 The monocular cue — the pinhole distance from the eye spacing, a nominal interpupillary
 distance — is an estimate of its own (:func:`mono_estimate`): precise across the ray, uncertain
-along it by the spread of adult eye spacings.  :func:`fuse` combines estimates by their
+along it by how far the person's eye spacing may be from the one assumed.  :func:`fuse` combines estimates by their
 covariances (information form); :func:`agree` is the gate that refuses two cues that disagree
 beyond their joint uncertainty (a false face, a head that moved between the views).
 
