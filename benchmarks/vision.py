@@ -354,7 +354,8 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None)
             out = placer.place(u, params.placement_error_mm / 1000.0)
             deep = lambda p: None if p is None else round(-1000 * float((p - truth) @ u), 2)  # noqa: E731
             row.update(tri=deep(out.triangulated), fused=deep(out.point), refused=out.reason,
-                       residual_px=out.residual_px, sigma_mm=out.sigma_mm, tries=attempt + 1)
+                       residual_px=out.residual_px, sigma_mm=out.sigma_mm,
+                       mahalanobis=out.mahalanobis, tries=attempt + 1)
             if out.ok:
                 break
         rows.append(row)

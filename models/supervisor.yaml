@@ -22,6 +22,8 @@ supervisor:
   timeouts:
     X6: {seconds: 30.0, signal: u6}     # the person did not take the bite: retract anyway
     X10: {seconds: 60.0, signal: u10}   # nobody came back: stop the meal
+    X4: {seconds: 30.0, signal: u11}    # the net's 20 s plus the placement's views along joint 1
+                                        # (about 5 s, again on a retry: docs/vision.md)
     # Motion places: a move the plant rejected or that never ends (a stall the plant does not
     # report, a lost reply) would leave the place waiting for ever.  Each bound is several
     # times what the place takes in a simulated meal at speed_scale 0.5 (X2 1.5 s, X3 3 s per
