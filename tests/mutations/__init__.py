@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[2]
 DIR = Path(__file__).resolve().parent
 KEYS = ("id", "mechanism", "file", "find", "replace", "kills")
 ID = re.compile(r"^[a-z0-9]+(?:-[a-z0-9]+)*$")
-NODE = re.compile(r"^(tests/[\w/]+\.py)::(\w+)(\[[^\]]*\])?$")
+NODE = re.compile(r"^(tests/[\w/]+\.py)::(\w+)(\[.*\])?$")
 
 
 @dataclass

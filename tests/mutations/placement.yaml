@@ -48,9 +48,9 @@ mutations:
     mechanism: a placement that cannot meet the bound pauses (u10) instead of starting the approach
     file: robobk/feeding/actions.py
     find: |
-        ctx.emit("u10", reason=f"mouth not placed within
+        ctx.emit("u10", reason=f"mouth not placed within feeding.placement_error_mm: {out.reason}",
     replace: |
-        ctx.emit("u4", reason=f"mouth not placed within
+        ctx.emit("u4", reason=f"mouth not placed within feeding.placement_error_mm: {out.reason}",
     kills:
       - "tests/robobk/test_vision_triangulate.py::test_a_placement_that_cannot_meet_the_bound_pauses_before_the_approach[perception1-the cues disagree]"
   - id: placement-bound-not-in-sum
