@@ -16,6 +16,7 @@ Examples
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -25,7 +26,7 @@ import yaml
 from . import limits as L
 from .errors import NetFileError
 
-__all__ = ["YamlDoc", "load_yaml", "load_yaml_text", "type_name"]
+__all__ = ["YamlDoc", "load_yaml", "load_yaml_text", "type_name", "yaml11_surprise"]
 
 
 def type_name(value: Any) -> str:
@@ -74,22 +75,22 @@ class YamlDoc:
         return cls(self.file, self.where(path), expected, found, hint)
 
 
-def load_yaml(path) -> YamlDoc:
+def load_yaml(path, max_bytes: int = L.MAX_FILE_BYTES, max_nodes: int = L.MAX_YAML_NODES) -> YamlDoc:
     """Read a YAML file; a file that is not YAML raises :class:`NetFileError`.
 
-    The file must be a regular file of at most :data:`petri.limits.MAX_FILE_BYTES`
-    (a device or a FIFO is refused before it is read), UTF-8, and within the
-    limits of :func:`load_yaml_text`.
+    The file must be a regular file of at most ``max_bytes``
+    (:data:`petri.limits.MAX_FILE_BYTES`; a device or a FIFO is refused before it is read),
+    UTF-8, and within the limits of :func:`load_yaml_text`.
     """
     p = Path(path)
-    data = L.read_bounded(p, "a YAML file")
+    data = L.read_bounded(p, "a YAML file", max_bytes)
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise NetFileError(
             str(p), f"byte {exc.start}", "UTF-8 text", "bytes that are not UTF-8"
         ) from None
-    return load_yaml_text(text, str(p))
+    return load_yaml_text(text, str(p), max_nodes)
 
 
 class _BoundedLoader(yaml.SafeLoader):
@@ -100,12 +101,18 @@ class _BoundedLoader(yaml.SafeLoader):
         self._file = file
         self._depth = 0
         self._aliases = 0
+        self._nodes = 0
+        self.max_nodes = L.MAX_YAML_NODES
 
     def _fail(self, expected, found):
         mark = self.peek_event().start_mark
         raise NetFileError(self._file, f"line {mark.line + 1}", expected, found)
 
     def compose_node(self, parent, index):
+        # counted as it is composed: a huge list is refused before its node tree is built
+        self._nodes += 1
+        if self._nodes > self.max_nodes:
+            self._fail(f"at most {self.max_nodes} values in a document", "more values")
         if self.check_event(yaml.AliasEvent):
             self._aliases += 1
             if self._aliases > L.MAX_YAML_ALIASES:
@@ -121,13 +128,24 @@ class _BoundedLoader(yaml.SafeLoader):
             self._depth -= 1
 
 
-def load_yaml_text(text: str, file: str | None = None) -> YamlDoc:
+def load_yaml_text(text: str, file: str | None = None, max_nodes: int = L.MAX_YAML_NODES) -> YamlDoc:
     """Parse YAML text; see :func:`load_yaml`.
 
     Limits (:mod:`petri.limits`): :data:`~petri.limits.MAX_YAML_ALIASES` alias
     references, :data:`~petri.limits.MAX_NESTING` levels of nesting,
     :data:`~petri.limits.MAX_YAML_NODES` values after alias expansion, no
-    recursive alias, integers within 64 bits.
+    recursive alias, integers within 64 bits; at most ``max_nodes`` values, counted while
+    the document is composed (a huge list is refused before its tree exists).
+
+    YAML 1.1's surprises are refused, not read: sexagesimal numbers (``1:00`` would be 60),
+    octal (``0755``, ``0o17``), underscores in numbers (``1_000``) and the booleans
+    ``yes``/``no``/``on``/``off`` (``y``...): write the number or ``true``/``false``, or quote
+    the string.
+
+    >>> load_yaml_text("t: 1:00\\n", "s.yaml")
+    Traceback (most recent call last):
+    ...
+    petri.errors.NetFileError: s.yaml, line 1: expected a decimal number (YAML 1.1 reads '1:00' as sexagesimal 60; write 60, or quote it), found '1:00'
     """
     if len(text) > L.MAX_FILE_BYTES:
         raise NetFileError(file, None, f"YAML text of at most {L.MAX_FILE_BYTES} characters",
@@ -136,6 +154,7 @@ def load_yaml_text(text: str, file: str | None = None) -> YamlDoc:
     try:
         # the reader refuses non-printable characters as it is built: inside the boundary
         loader = _BoundedLoader(text, file)
+        loader.max_nodes = max_nodes
         node = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
@@ -160,6 +179,33 @@ def load_yaml_text(text: str, file: str | None = None) -> YamlDoc:
 
 
 _INT_TAG = "tag:yaml.org,2002:int"
+_FLOAT_TAG = "tag:yaml.org,2002:float"
+_BOOL_TAG = "tag:yaml.org,2002:bool"
+_PLAIN_BOOLS = {"true", "false", "True", "False", "TRUE", "FALSE"}
+_OCTAL = re.compile(r"[-+]?0(o|[0-7_]+$)")
+
+
+def yaml11_surprise(node):
+    """What YAML 1.1 would silently make of a plain scalar, or ``None`` when it reads plainly."""
+    if not isinstance(node, yaml.ScalarNode) or node.style is not None:
+        return None
+    v = node.value
+    if node.tag in (_INT_TAG, _FLOAT_TAG):
+        if ":" in v:
+            try:
+                read = yaml.SafeLoader("").construct_object(node)
+            except (yaml.YAMLError, ValueError):
+                read = "?"
+            return f"a decimal number (YAML 1.1 reads {v!r} as sexagesimal {read}; write {read}, or quote it)"
+        if "_" in v:
+            return (f"a number without underscores (YAML 1.1 reads {v!r} as "
+                    f"{v.replace('_', '')}; write it so, or quote it)")
+        if node.tag == _INT_TAG and _OCTAL.match(v) and v.lstrip("+-") != "0":
+            return (f"a decimal integer (YAML 1.1 reads {v!r} as octal; write the decimal "
+                    "value, or quote it)")
+    if node.tag == _BOOL_TAG and v not in _PLAIN_BOOLS:
+        return f"true or false (YAML 1.1 reads {v!r} as a boolean; quote it for a string)"
+    return None
 
 
 class _Converter:
@@ -212,6 +258,9 @@ class _Converter:
                 return [self.convert(v, path + (i,)) for i, v in enumerate(node.value)]
             finally:
                 self.stack.discard(id(node))
+        surprise = yaml11_surprise(node)
+        if surprise is not None:
+            self.fail(node, surprise, L.excerpt(node.value))
         if node.tag == _INT_TAG:
             digits = sum(c.isdigit() for c in node.value)
             if digits > L.MAX_INT_DIGITS:

@@ -45,7 +45,14 @@ from petri.yamlio import YamlDoc, load_yaml, type_name
 
 from ..errors import DataFileError
 
-__all__ = ["load_dataclass", "load_data_yaml", "from_data", "to_data", "data_error"]
+__all__ = ["load_dataclass", "load_data_yaml", "from_data", "to_data", "data_error",
+           "MAX_DATA_BYTES", "MAX_DATA_NODES"]
+
+#: A robot data file is a few kilobytes (the largest shipped one, the supervisor file, is
+#: under 6 KB): anything past these is refused before it is parsed, or while it is composed,
+#: never after a node tree of millions of values exists (a 16 MB list would take GBs).
+MAX_DATA_BYTES = 1024 * 1024
+MAX_DATA_NODES = 100_000
 
 #: Every model: unknown keys refused, no NaN or infinity, no coercion of types.
 MODEL_CONFIG = ConfigDict(extra="forbid", allow_inf_nan=False, strict=True)
@@ -55,10 +62,13 @@ def load_data_yaml(path) -> YamlDoc:
     """Read a robot data file as a :class:`YamlDoc`.
 
     A missing file or one that is not YAML raises :class:`DataFileError`
-    (file, line, expected, found), like every later check of its content.
+    (file, line, expected, found), like every later check of its content; so does a file
+    past :data:`MAX_DATA_BYTES` or :data:`MAX_DATA_NODES`, and YAML 1.1's surprises
+    (``1:00``, ``0755``, ``1_000``, ``yes``/``no``/``on``/``off``: see
+    :func:`petri.yamlio.load_yaml_text`).  Every robot data file is read here.
     """
     try:
-        return load_yaml(path)
+        return load_yaml(path, max_bytes=MAX_DATA_BYTES, max_nodes=MAX_DATA_NODES)
     except NetFileError as exc:
         if isinstance(exc, DataFileError):
             raise

@@ -6,7 +6,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
 
 __all__ = ["Check", "seed_reference", "SEED_REFERENCE"]
 
@@ -58,4 +57,6 @@ def _plain(v):
 
 def seed_reference() -> dict:
     """The seed's reference figures (``seed_reference.yaml``)."""
-    return yaml.safe_load(SEED_REFERENCE.read_text(encoding="utf-8"))
+    from petri.yamlio import load_yaml
+
+    return load_yaml(SEED_REFERENCE).data
