@@ -13,6 +13,7 @@ supervisor:
     link_lost: u8
     camera_lost: u8
     safety_violation: u8
+    fault: u8                    # the controller latched an alarm
     pause_requested: u10
     estop_released: u9
     start_requested: u1
@@ -76,3 +77,8 @@ safety:
   max_speed_near_face_mps: 0.05  #    ... the spoon moves no faster than this,
   keepout_m: 0.02              #      and never comes this close to the mouth point
   speed_tol_mps: 0.0001        #      (numerical tolerance of the speed check)
+  # the spoon geometry all of this was verified with (robobk.urdf's tool link: its collision
+  # boxes and the joint carrying it; robobk.config.urdf.spoon_geometry): a run with another
+  # bowl is refused until it is re-verified and these are re-made
+  spoon_geometry_sha256: df9347898f8442d7488a3b813b3b1b711bc61188647ab154663fe8eb6a602790
+  spoon_bowl_reach_mm: 23.8

@@ -105,10 +105,10 @@ def plan_meal(bites: int, scenario=None, net_path=None, supervisor_path=None, *,
     DataFileError
         A malformed file, or a check that fails, naming file and key.
     """
-    from .config.crosscheck import check_supervisor_file
+    from .config.crosscheck import check_feeding_geometry, check_supervisor_file
+    from .config.urdf import check_spoon_geometry
     from .config.poses import load_poses
     from .config.scenario import default_scenario, load_scenario
-    from .config.urdf import spoon_bowl_reach
     from .feeding.actions import load_feeding_params
     from .safety import load_safety_limits
     from .supervisor import load_config
@@ -121,9 +121,16 @@ def plan_meal(bites: int, scenario=None, net_path=None, supervisor_path=None, *,
         config = _scaled_timeouts(net, config, timeout_scale)
     params = load_feeding_params(supervisor_path)
     limits = load_safety_limits(supervisor_path)
-    check_supervisor_file(net, config, params, limits, supervisor_path)
-    reach = spoon_bowl_reach(sc)
+    check_supervisor_file(net, config, params, limits, supervisor_path, net_file)
+    from .kinematics.arm import load_arm
+
+    arm = load_arm(sc.path("arm"))
+    check_feeding_geometry(sc, params, limits, arm, scenario, supervisor_path)
+    reach = check_spoon_geometry(sc, limits, arm, scenario)
     check_stand_off(sc, limits, reach, scenario)
+    from .config.bundle import verify_bundle
+
+    verify_bundle(net, config, limits, net_file=net_file, supervisor_file=supervisor_path)
     poses = load_poses(scenario=sc)
     return MealPlan(bites=bites, net=net, net_file=net_file, scenario=sc,
                     scenario_file=None if scenario is None else str(scenario), poses=poses,

@@ -56,6 +56,18 @@ VERIFIED_NEAR_FACE_M = 0.10
 VERIFIED_MAX_SPEED_NEAR_FACE_MPS = 0.05
 VERIFIED_KEEPOUT_M = 0.02
 VERIFIED_SPEED_TOL_MPS = 1e-4
+#: The approach as verified (models/scenario.yaml, the campaign): from in front of the face,
+#: within this cone; the head's motion towards the waiting spoon at least 12 mm (safety case
+#: H1: a head swaying 6 mm each way); the approach goes on without the face for at most
+#: 1 s (3 checks of 0.2 s as shipped: at the governed 0.03 m/s, 30 mm, under the stand-off).
+VERIFIED_APPROACH_DIRECTION = (-1.0, 0.0, 0.0)
+VERIFIED_APPROACH_CONE_DEG = 20.0
+VERIFIED_HEAD_MOTION_MM = 12.0
+VERIFIED_BLIND_APPROACH_S = 1.0
+#: The spoon geometry P12 and the stand-off were verified with (models/robobk.urdf's tool link:
+#: robobk.config.urdf.spoon_geometry): a changed bowl is refused until these are re-made.
+VERIFIED_SPOON_GEOMETRY_SHA256 = "df9347898f8442d7488a3b813b3b1b711bc61188647ab154663fe8eb6a602790"
+VERIFIED_SPOON_BOWL_REACH_MM = 23.8
 
 
 @dataclass(frozen=True)
@@ -75,6 +87,8 @@ class SafetyLimits:
     max_speed_near_face_mps: Annotated[float, Field(gt=0, le=VERIFIED_MAX_SPEED_NEAR_FACE_MPS)] = 0.05
     keepout_m: Annotated[float, Field(ge=VERIFIED_KEEPOUT_M, le=0.5)] = 0.02
     speed_tol_mps: Annotated[float, Field(ge=0, le=VERIFIED_SPEED_TOL_MPS)] = 1e-4
+    spoon_geometry_sha256: str = VERIFIED_SPOON_GEOMETRY_SHA256
+    spoon_bowl_reach_mm: Annotated[float, Field(gt=0, le=200.0)] = VERIFIED_SPOON_BOWL_REACH_MM
 
     def __post_init__(self):
         for k in ("estop_bound_s", "pitch_tol_deg", "near_face_m", "max_speed_near_face_mps",

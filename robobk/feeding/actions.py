@@ -47,7 +47,22 @@ from ..motion import JointTrajectory, cartesian_line, trapezoid
 from ..config.urdf import spoon_bowl_reach
 from ..supervisor.core import Action
 
-__all__ = ["FeedingParams", "Meal", "feeding_actions", "load_feeding_params", "spoon_bowl_reach"]
+__all__ = ["FeedingParams", "Meal", "feeding_actions", "load_feeding_params", "spoon_bowl_reach",
+           "ACTION_PLACES", "MOTION_ACTIONS"]
+
+#: The places each action may run in (checked against the net's ``action`` fields and the
+#: supervisor file's ``bindings`` before a run, robobk.config.crosscheck): each in its own
+#: place, so no motion runs in the e-stop place X8 or the hold place X9 (P8, P10), only
+#: ``park`` (the move home) in X0, and the approach only in X5 (after a scoop: P5).
+ACTION_PLACES = {
+    "park": ("X0",), "search_food": ("X1",), "move_to_bowl": ("X2",), "scoop": ("X3",),
+    "search_face": ("X4",), "search_face_mouth": ("X4",), "approach_mouth": ("X5",),
+    "hold_for_bite": ("X6",), "hold_for_bite_mouth": ("X6",), "retract": ("X7",),
+    "emergency_stop": ("X8",), "hold_for_confirmation": ("X9",), "wait_for_person": ("X10",),
+}
+#: The actions that move the arm (the others hold it still or stop it).
+MOTION_ACTIONS = frozenset({"park", "search_food", "move_to_bowl", "scoop", "search_face",
+                            "search_face_mouth", "approach_mouth", "retract", "wait_for_person"})
 
 
 @dataclass(frozen=True)
@@ -75,7 +90,9 @@ class FeedingParams:
     near_face_margin_m: Annotated[float, Field(ge=0, le=0.5)] = 0.02
     near_face_speed_mps: Annotated[float, Field(gt=0, le=1.0)] = 0.03
     via_deg: tuple[float, float, float, float] = (-30.0, 110.0, -110.0, 0.0)
-    approach_lost_checks: int = 3     # checks (every ibvs_period_s) without the face that pause the approach
+    # checks (every ibvs_period_s) without the face that pause the approach: at least one, and
+    # checks x ibvs_period_s within robobk.safety.VERIFIED_BLIND_APPROACH_S (crosscheck)
+    approach_lost_checks: Annotated[int, Field(ge=1, le=50)] = 3
 
     def __post_init__(self):
         for k in ("ibvs_gain_rad_per_px", "ibvs_period_s", "centred_px", "sweep_dwell_s",

@@ -26,9 +26,12 @@ DEFAULT_EVENT_SIGNALS = {
     "link_lost": "u8",
     "camera_lost": "u8",
     "safety_violation": "u8",
+    "fault": "u8",
     "pause_requested": "u10",
+    "hold_pressed": "u10",
     "estop_released": "u9",
     "start_requested": "u1",
+    "resume_pressed": "u1",
 }
 
 
