@@ -29,6 +29,10 @@ def register(sub):
                    help="property file (default: NAME.properties.yaml beside the net)")
     p.add_argument("--compose", metavar="NET", action="append", default=[],
                    help="compose with this net on shared signal labels (repeatable)")
+    p.add_argument("--config", metavar="FILE", default=None,
+                   help="with --compose: the supervisor configuration whose event mapping and "
+                        "emergency label bind the plant and fault nets (default "
+                        "models/supervisor.yaml)")
     p.add_argument("--portions", type=integer(0, L.MAX_TOKENS), metavar="K",
                    help="initial tokens of place 'bowl' (the composed model's k portions)")
     p.add_argument("--initial", metavar="PLACE=K", action="append", default=[],
@@ -51,6 +55,20 @@ def _default_properties(net_path: Path) -> Path | None:
             cand = net_path.with_name(name[: -len(suffix)] + ".properties.yaml")
             return cand if cand.exists() else None
     return None
+
+
+def _bound(parts, config_path):
+    """The feeding net ⊗ plant ⊗ faults bound to the supervisor configuration (the model that
+    runs: robobk.config.bundle), or ``None`` when ``parts`` are other nets."""
+    if [p.name for p in parts] != ["feeding", "plant", "faults"]:
+        return None
+    from ..config.bundle import bound_model
+    from ..safety import load_safety_limits
+    from ..supervisor import load_config
+
+    config, limits = load_config(config_path), load_safety_limits(config_path)
+    model, _ = bound_model(parts[0], config, limits, plant=parts[1], faults=parts[2])
+    return model
 
 
 def _model(args) -> int:
@@ -96,7 +114,7 @@ def run(args) -> int:
     net = load_net(path)
     if args.compose:
         parts = [net] + [load_net(p) for p in args.compose]
-        net = product(*parts)
+        net = _bound(parts, args.config) or product(*parts)
     if changes:
         net = with_initial(net, changes)
     prop_path = Path(args.properties) if args.properties else _default_properties(path)

@@ -155,3 +155,221 @@ def test_a_hostile_person_script_is_refused(tmp_path, capsys, case):
     assert code == 2, err
     for f in fragments:
         assert f in err, (f, err)
+
+
+# --------------------------------------------------------------------------------------------
+# What runs is what was verified: each configuration below used to be accepted and the meal
+# ran.  Each must exit 2 (nothing else), name the key or property it breaks, and build no plant.
+
+ALL_FAULTS_U10 = [(r"emergency_label: u8 ", "emergency_label: u10 ")] + [
+    (rf"    {ev}: u8", f"    {ev}: u10") for ev in
+    ("estop_pressed", "stall", "limit", "collision", "link_lost", "camera_lost", "safety_violation",
+     "fault")]
+EVENTS = r"  event_signals:\n"
+
+# file -> [(old regex, new)], fragments of the message
+VERIFIED_CASES = {
+    "e-stop made a pause": ("supervisor.yaml", ALL_FAULTS_U10,
+                            ["supervisor.emergency_label", "reach the e-stop place X8", "'u10'"]),
+    "e-stop made a pause, X9 its place": (
+        "supervisor.yaml", ALL_FAULTS_U10 + [(r"estop_place: X8", "estop_place: X9")],
+        ["safety.estop_place", "reaches from every other place", "'X9'"]),
+    "controller alarm starts": ("supervisor.yaml", [(r"    fault: u8", "    fault: u1")],
+                                ["event_signals.fault", "emergency signal 'u8'", "'u1'"]),
+    "controller reset locates the face": (
+        "supervisor.yaml", [(EVENTS, "  event_signals:\n    controller_reset: u4\n")],
+        ["event_signals.controller_reset", "'u4'"]),
+    "hold button takes the bite": ("supervisor.yaml", [(r"hold_pressed: u10", "hold_pressed: u6")],
+                                   ["event_signals.hold_pressed", "pause signal 'u10'", "'u6'"]),
+    "pause ignored": ("supervisor.yaml", [(r"pause_requested: u10", "pause_requested: ''")],
+                      ["event_signals.pause_requested", "the event ignored"]),
+    "move done ends the approach": ("supervisor.yaml", [(EVENTS, "  event_signals:\n    move_done: u5\n")],
+                                    ["event_signals.move_done", "an action's own event", "'u5'"]),
+    "approach in the e-stop place": (
+        "supervisor.yaml", [(r"  check_invariants: true", "  check_invariants: true\n  bindings: {X8: approach_mouth}")],
+        ["bindings.X8", "approach_mouth only in X5", "nothing moves in the e-stop place"]),
+    "approach in the hold place": (
+        "supervisor.yaml", [(r"  check_invariants: true", "  check_invariants: true\n  bindings: {X9: approach_mouth}")],
+        ["bindings.X9", "approach_mouth only in X5"]),
+    "approach at home": (
+        "supervisor.yaml", [(r"  check_invariants: true", "  check_invariants: true\n  bindings: {X0: approach_mouth}")],
+        ["bindings.X0", "approach_mouth only in X5"]),
+    "retract in the e-stop place": (
+        "supervisor.yaml", [(r"  check_invariants: true", "  check_invariants: true\n  bindings: {X8: retract}")],
+        ["bindings.X8", "retract only in X7"]),
+    "unknown action, bindings not strict": (
+        "supervisor.yaml", [(r"  check_invariants: true",
+                             "  check_invariants: true\n  strict_bindings: false\n  bindings: {X8: nap}")],
+        ["bindings.X8", "a feeding action", "'nap'"]),
+    "invariants unchecked": ("supervisor.yaml", [(r"check_invariants: true", "check_invariants: false")],
+                             ["supervisor.check_invariants", "expected true"]),
+    "period of a second": ("supervisor.yaml", [(r"period_s: 0.02", "period_s: 1.0")],
+                           ["supervisor.period_s", "P10", "at most 0.025 s", "1 s"]),
+    "no lost check": ("supervisor.yaml", [(r"approach_lost_checks: 3", "approach_lost_checks: 0")],
+                      ["feeding.approach_lost_checks", "at least 1"]),
+    "negative lost checks": ("supervisor.yaml", [(r"approach_lost_checks: 3", "approach_lost_checks: -1")],
+                             ["feeding.approach_lost_checks", "at least 1"]),
+    "a billion lost checks": ("supervisor.yaml", [(r"approach_lost_checks: 3", "approach_lost_checks: 1000000000")],
+                              ["feeding.approach_lost_checks", "at most 50"]),
+    "lost checks beyond the verified blind time": (
+        "supervisor.yaml", [(r"approach_lost_checks: 3", "approach_lost_checks: 20")],
+        ["feeding.approach_lost_checks", "at most 1 s approaching without the face", "4 s"]),
+    "via beyond the joint limits": (
+        "supervisor.yaml", [(r"via_deg: \[-30.0, 110.0, -110.0, 0.0\]", "via_deg: [-30.0, 110.0, -300.0, 0.0]")],
+        ["feeding.via_deg.2", "J3 within its limits -155..155 deg", "-300 deg"]),
+    "timeout of 1:00": ("supervisor.yaml", [(r"    X6: \{seconds: 30.0, signal: u6\}",
+                                             "    X6:\n      seconds: 1:00\n      signal: u6")],
+                        ["line 25", "sexagesimal 60", "'1:00'"]),
+    "octal retries": ("supervisor.yaml", [(r"scoop_retries: 2", "scoop_retries: 02")],
+                      ["as octal", "'02'"]),
+    "underscored number": ("supervisor.yaml", [(r"scoop_retries: 2", "scoop_retries: 1_0")],
+                           ["underscores", "'1_0'"]),
+    "yes for true": ("supervisor.yaml", [(r"check_invariants: true", "check_invariants: yes")],
+                     ["true or false", "'yes'"]),
+    "no head motion": ("scenario.yaml", [(r"stand_off_mm: 58.0", "stand_off_mm: 45.0"),
+                                         (r"head_motion_mm: 12.0", "head_motion_mm: 0")],
+                       ["feeding.head_motion_mm", "at least 12 mm", "0 mm"]),
+    "approach through the head": (
+        "scenario.yaml", [(r"approach_direction: \[-1.0, 0.0, 0.0\]", "approach_direction: [1, 0, 0]")],
+        ["feeding.approach_direction", "within 20 deg", "180 deg off"]),
+    "approach from above": (
+        "scenario.yaml", [(r"approach_direction: \[-1.0, 0.0, 0.0\]", "approach_direction: [0, 0, 1]")],
+        ["feeding.approach_direction", "90 deg off"]),
+    "spoon pitched a million degrees": ("scenario.yaml", [(r"pitch_deg: 0.0 ", "pitch_deg: 1.0e+6 ")],
+                                        ["feeding.pitch_deg", "within P11's +-10 deg", "1e+06 deg"]),
+    "a spoon bowl of 1 mm": ("robobk.urdf", [(r'<geometry><box size="0.025 0.006 0.040"/></geometry>\n    </collision>',
+                                             '<geometry><box size="0.001 0.001 0.001"/></geometry>\n    </collision>')],
+                             ["robobk.urdf", "Link_tool", "spoon geometry", "safety.spoon_geometry_sha256"]),
+    "net without an e-stop from X5": ("feeding.net.yaml", [(r"- name: u8_X5_X8\n  label: u8\n", "- name: u8_X5_X8\n  label: u88\n")],
+                                      ["feeding.net.yaml", "from every other place (P2", "none from X5"]),
+    "net where no next bite comes": (
+        "feeding.net.yaml", [(r"- name: u7_X7_X1\n  label: u7\n", "- name: u7_X7_X1\n  label: u77\n")],
+        ["feeding.net.yaml", "keep P6", "P6 fails"]),
+    "net leaving the e-stop for X1": (
+        "feeding.net.yaml", [(r"initial: \{X0: 1\}", "- name: u1_X8_X1\n  label: u1\n  inputs: [X8]\n  outputs: [X1]\n"
+                                                     "initial: {X0: 1}")],
+        ["feeding.net.yaml", "P3"]),
+}
+
+
+def _edit(path: Path, edits):
+    text = path.read_text()
+    for old, new in edits:
+        assert re.search(old, text, re.M), old
+        text = re.sub(old, new, text, count=1, flags=re.M)
+    path.write_text(text)
+
+
+@pytest.fixture
+def no_plant(monkeypatch):
+    """Record every plant a run builds (none may be built for a refused configuration)."""
+    import robobk.plants.drake as drake
+
+    built = []
+    real = drake.DrakePlant.__init__
+
+    def spy(self, *a, **k):
+        built.append(a)
+        real(self, *a, **k)
+
+    monkeypatch.setattr(drake.DrakePlant, "__init__", spy)
+    return built
+
+
+@pytest.mark.parametrize("case", sorted(VERIFIED_CASES))
+def test_a_configuration_outside_what_was_verified_is_refused_before_any_motion(
+        tmp_path, capsys, no_plant, case):
+    import shutil
+
+    name, edits, fragments = VERIFIED_CASES[case]
+    models = tmp_path / "models"
+    shutil.copytree(MODELS_DIR, models)
+    _edit(models / name, edits)
+    argv = {"supervisor.yaml": ["--config", str(models / name)],
+            "feeding.net.yaml": ["--net", str(models / name)]}.get(
+        name, ["--scenario", str(models / "scenario.yaml")])
+    code, err = simulate(capsys, tmp_path, *argv)
+    assert code == 2, err                                   # exit 2, nothing else
+    for f in fragments:
+        assert f in err, (f, err)
+    assert no_plant == []                                   # no plant was built: nothing moved
+    assert not (tmp_path / "run" / "log.jsonl").exists()
+
+
+def test_the_shipped_bundle_verifies_and_names_every_property():
+    from petri.io import load_net
+
+    from robobk.config.bundle import verify_bundle
+    from robobk.config.paths import NET_FILE
+    from robobk.safety import load_safety_limits
+    from robobk.supervisor import load_config
+
+    got = verify_bundle(load_net(NET_FILE), load_config(), load_safety_limits())
+    assert got == {p: True for p in ("P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8", "P9", "P9e")}
+
+
+@pytest.mark.parametrize("signal", ["u10", "u1", ""])
+def test_the_model_checked_is_bound_to_the_configuration(signal):
+    """The composed model takes the configuration's mapping: a fault that pauses, starts or is
+    ignored fails a property (the table check aside)."""
+    from dataclasses import replace
+
+    from petri.io import load_net
+
+    from robobk.config.bundle import verify_bundle
+    from robobk.config.paths import NET_FILE
+    from robobk.errors import DataFileError
+    from robobk.safety import load_safety_limits
+    from robobk.supervisor import load_config
+
+    cfg = load_config()
+    for ev in ("camera_lost", "limit"):
+        cfg = replace(cfg, event_signals={**cfg.event_signals, ev: signal})
+        with pytest.raises(DataFileError) as exc:
+            verify_bundle(load_net(NET_FILE), cfg, load_safety_limits())
+        assert "supervisor.event_signals" in str(exc.value), exc.value
+        assert re.search(r"P\d+e? fails: counterexample", str(exc.value)), exc.value
+
+
+def test_a_huge_yaml_list_is_refused_before_it_is_built(tmp_path, capsys):
+    import resource
+
+    big = tmp_path / "big.yaml"
+    big.write_text("supervisor: [" + "1," * (8 * 1024 * 1024) + "1]\n")      # 16 MB
+    code, err = simulate(capsys, tmp_path, "--config", str(big))
+    assert code == 2 and "of at most 1048576 bytes" in err, err
+    many = tmp_path / "many.yaml"
+    many.write_text("supervisor: [" + "1," * 400_000 + "1]\n")              # 800 KB, 400k values
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    code, err = simulate(capsys, tmp_path, "--config", str(many))
+    grown_mb = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
+    assert code == 2 and "at most 100000 values" in err, err
+    assert grown_mb < 200, grown_mb
+
+
+@pytest.mark.parametrize("edit, failing", [
+    ("u10", ["P2", "P4", "P8", "P9"]),     # the e-stop made a pause: drives on in X8, faults not stopped
+    ("alarm", ["P2", "P4"]),               # a controller alarm mapped to start: stuck mid-move
+])
+def test_verify_compose_checks_the_model_the_configuration_makes(tmp_path, capsys, edit, failing):
+    text = SUPERVISOR
+    if edit == "u10":
+        text = text.replace("emergency_label: u8 ", "emergency_label: u10 ")
+        for ev in ("estop_pressed", "stall", "limit", "collision", "link_lost", "camera_lost",
+                   "safety_violation", "fault"):
+            text = text.replace(f"    {ev}: u8", f"    {ev}: u10")
+    else:
+        text = text.replace("    fault: u8", "    fault: u1")
+    cfg = tmp_path / "supervisor.yaml"
+    cfg.write_text(text)
+    args = ["verify", str(MODELS_DIR / "feeding.net.yaml"), "--compose", str(MODELS_DIR / "plant.net.yaml"),
+            "--compose", str(MODELS_DIR / "faults.net.yaml"),
+            "--properties", str(MODELS_DIR / "composed.properties.yaml"), "--portions", "1",
+            "--out", str(tmp_path / "v")]
+    assert main(args) == 0, capsys.readouterr()            # the shipped configuration verifies
+    capsys.readouterr()
+    code = main(args + ["--config", str(cfg)])
+    out, err = capsys.readouterr()
+    assert code == 1, err
+    got = sorted(re.findall(r"^  (P\d+) +FAILS", out, re.M))
+    assert got == failing, out
