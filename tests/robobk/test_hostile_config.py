@@ -266,11 +266,10 @@ def no_plant(monkeypatch):
     import robobk.plants.drake as drake
 
     built = []
-    real = drake.DrakePlant.__init__
 
     def spy(self, *a, **k):
         built.append(a)
-        real(self, *a, **k)
+        raise AssertionError("a plant was built for a configuration that must be refused")
 
     monkeypatch.setattr(drake.DrakePlant, "__init__", spy)
     return built
@@ -350,7 +349,7 @@ def test_a_huge_yaml_list_is_refused_before_it_is_built(tmp_path, capsys):
 @pytest.mark.parametrize("edit, failing", [
     ("u10", ["P2", "P4", "P8", "P9"]),     # the e-stop made a pause: drives on in X8, faults not stopped
     ("alarm", ["P2", "P4"]),               # a controller alarm mapped to start: stuck mid-move
-])
+], ids=["u10", "alarm"])
 def test_verify_compose_checks_the_model_the_configuration_makes(tmp_path, capsys, edit, failing):
     text = SUPERVISOR
     if edit == "u10":
