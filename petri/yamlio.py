@@ -171,8 +171,8 @@ def load_yaml_text(text: str, file: str | None = None, max_nodes: int = L.MAX_YA
     doc = YamlDoc(None, file)
     conv = _Converter(doc, yaml.SafeLoader(""))
     size = conv.expanded_size(node, {})
-    if size > L.MAX_YAML_NODES:
-        conv.fail(node, f"at most {L.MAX_YAML_NODES} values (aliases expanded)",
+    if size > max_nodes:
+        conv.fail(node, f"at most {max_nodes} values (aliases expanded)",
                   f"{size} values (an alias bomb?)" if size < 10**15 else "more than 10^15 values")
     doc.data = conv.convert(node, ())
     return doc

@@ -52,7 +52,7 @@ __all__ = ["load_dataclass", "load_data_yaml", "from_data", "to_data", "data_err
 #: under 6 KB): anything past these is refused before it is parsed, or while it is composed,
 #: never after a node tree of millions of values exists (a 16 MB list would take GBs).
 MAX_DATA_BYTES = 1024 * 1024
-MAX_DATA_NODES = 100_000
+MAX_DATA_NODES = 20_000
 
 #: Every model: unknown keys refused, no NaN or infinity, no coercion of types.
 MODEL_CONFIG = ConfigDict(extra="forbid", allow_inf_nan=False, strict=True)

@@ -338,12 +338,12 @@ def test_a_huge_yaml_list_is_refused_before_it_is_built(tmp_path, capsys):
     code, err = simulate(capsys, tmp_path, "--config", str(big))
     assert code == 2 and "of at most 1048576 bytes" in err, err
     many = tmp_path / "many.yaml"
-    many.write_text("supervisor: [" + "1," * 400_000 + "1]\n")              # 800 KB, 400k values
+    many.write_text("supervisor: [" + "1," * 30_000 + "1]\n")               # 60 KB, 30,000 values
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     code, err = simulate(capsys, tmp_path, "--config", str(many))
     grown_mb = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
-    assert code == 2 and "at most 100000 values" in err, err
-    assert grown_mb < 200, grown_mb
+    assert code == 2 and "at most 20000 values in a document" in err, err
+    assert grown_mb < 100, grown_mb
 
 
 @pytest.mark.parametrize("edit, failing", [
