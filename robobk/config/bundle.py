@@ -19,7 +19,7 @@ that composition from an *actual* configuration before it is checked:
 The properties are ``models/composed.properties.yaml`` (P1–P9) plus one made for the bound
 model, **P9e**: every pending fault reaches the e-stop place (``safety.estop_place``) on every
 path.  :func:`verify_bundle` checks it all before any motion (``plan_meal``: ``simulate``,
-``run``, ``serve`` and the campaign), in about a second for the shipped files (about 80
+``run``, ``serve`` and the campaign), in about a second for the shipped files (160
 markings), once per process for each bundle's content.
 
 Examples
