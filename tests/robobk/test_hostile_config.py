@@ -289,6 +289,7 @@ def test_a_configuration_outside_what_was_verified_is_refused_before_any_motion(
         name, ["--scenario", str(models / "scenario.yaml")])
     code, err = simulate(capsys, tmp_path, *argv)
     assert code == 2, err                                   # exit 2, nothing else
+    assert "internal error" not in err, err                 # (a built plant raises: see no_plant)
     for f in fragments:
         assert f in err, (f, err)
     assert no_plant == []                                   # no plant was built: nothing moved
@@ -372,3 +373,30 @@ def test_verify_compose_checks_the_model_the_configuration_makes(tmp_path, capsy
     assert code == 1, err
     got = sorted(re.findall(r"^  (P\d+) +FAILS", out, re.M))
     assert got == failing, out
+
+
+@pytest.mark.parametrize("case", ["e-stop made a pause", "approach in the e-stop place", "period of a second",
+                                  "a spoon bowl of 1 mm"])
+def test_robobk_run_refuses_before_it_opens_the_port(tmp_path, capsys, monkeypatch, case):
+    """The real-arm runner checks the same bundle first: the port is never opened."""
+    import shutil
+
+    import robobk.plants.serial as serial
+
+    opened = []
+    monkeypatch.setattr(serial.SerialPlant, "__init__",
+                        lambda self, *a, **k: opened.append(a) or (_ for _ in ()).throw(
+                            AssertionError("the port was opened")))
+    name, edits, fragments = VERIFIED_CASES[case]
+    models = tmp_path / "models"
+    shutil.copytree(MODELS_DIR, models)
+    _edit(models / name, edits)
+    argv = (["--config", str(models / name)] if name == "supervisor.yaml"
+            else ["--scenario", str(models / "scenario.yaml")])
+    code = main(["run", "--port", str(tmp_path / "no-such-port"), "--no-camera", *argv])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "Traceback" not in err and "internal error" not in err and "no-such-port" not in err, err
+    for f in fragments:
+        assert f in err, (f, err)
+    assert opened == []
