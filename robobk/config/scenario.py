@@ -25,9 +25,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
+from pydantic import Field
 
 from ..errors import DataFileError
 from ..kinematics.arm import MODELS_DIR
@@ -55,17 +56,21 @@ class Frames:
 class Feeding:
     """How the spoon approaches the mouth."""
 
-    stand_off_mm: float = 30.0
-    approach_mm: float = 80.0
+    # ranges as read from a file (models/scenario.yaml); what only the rest of the bundle can
+    # tell (the keep-out, the head's motion, P11's pitch, the verified direction) is checked
+    # before a run by robobk.meal.check_stand_off and robobk.config.crosscheck
+    stand_off_mm: Annotated[float, Field(ge=0, le=300.0)] = 30.0
+    approach_mm: Annotated[float, Field(ge=0, le=300.0)] = 80.0
     # how far the mouth may move towards the waiting spoon, along the approach direction, from
     # where the camera last saw it (the camera on the forearm loses the face in the last few
     # centimetres of the approach, so the hold cannot follow the head): the stand-off covers it
-    head_motion_mm: float = 0.0
+    head_motion_mm: Annotated[float, Field(ge=0, le=100.0)] = 0.0
     approach_direction: tuple[float, float, float] = (-1.0, 0.0, 0.0)
-    pitch_deg: float = 0.0
+    pitch_deg: Annotated[float, Field(ge=-180.0, le=180.0)] = 0.0
     elbow: Literal["up", "down"] = "up"
-    linear_speed_mm_s: float = 30.0
-    linear_accel_mm_s2: float = 60.0
+    # the straight approach near the face: at most P12's verified 50 mm/s
+    linear_speed_mm_s: Annotated[float, Field(gt=0, le=50.0)] = 30.0
+    linear_accel_mm_s2: Annotated[float, Field(gt=0, le=2000.0)] = 60.0
     speed_scale: float = 0.5
 
     def __post_init__(self):
