@@ -404,3 +404,18 @@ def test_robobk_run_refuses_before_it_opens_the_port(tmp_path, capsys, monkeypat
     for f in fragments:
         assert f in err, (f, err)
     assert opened == []
+
+
+@pytest.mark.parametrize("case", ["e-stop made a pause", "controller alarm starts"])
+def test_the_campaign_refuses_before_any_scenario(tmp_path, capsys, no_plant, case):
+    name, edits, fragments = VERIFIED_CASES[case]
+    cfg = tmp_path / "supervisor.yaml"
+    cfg.write_text(SUPERVISOR)
+    _edit(cfg, edits)
+    code = main(["safety", "--scenarios", "2", "--supervisor", str(cfg), "--out", str(tmp_path / "s"),
+                 "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and "internal error" not in err, err
+    for f in fragments:
+        assert f in err, (f, err)
+    assert no_plant == []
