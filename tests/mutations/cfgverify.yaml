@@ -101,3 +101,33 @@ mutations:
     kills:
       - "tests/robobk/test_hostile_config.py::test_the_model_checked_is_bound_to_the_configuration[u10]"
       - "tests/robobk/test_hostile_config.py::test_verify_compose_checks_the_model_the_configuration_makes[alarm]"
+
+  - id: bundle-not-model-checked-before-a-run
+    mechanism: plan_meal no longer model-checks the net and configuration it is about to run
+    file: robobk/meal.py
+    find: |
+      verify_bundle(net, config, limits, net_file=net_file, supervisor_file=supervisor_path)
+    replace: |
+      pass
+    kills:
+      - "tests/robobk/test_hostile_config.py::test_a_configuration_outside_what_was_verified_is_refused_before_any_motion[net where no next bite comes]"
+
+  - id: head-motion-minimum-off
+    mechanism: a scenario may assume a head that never moves towards the waiting spoon (the stand-off shrinks by 12 mm)
+    file: robobk/config/crosscheck.py
+    find: |
+      if f.head_motion_mm < VERIFIED_HEAD_MOTION_MM:
+    replace: |
+      if f.head_motion_mm < 0:
+    kills:
+      - "tests/robobk/test_hostile_config.py::test_a_configuration_outside_what_was_verified_is_refused_before_any_motion[no head motion]"
+
+  - id: via-not-held-to-the-joint-limits
+    mechanism: the waypoint between bowl and face is not checked against the arm's joint limits
+    file: robobk/config/crosscheck.py
+    find: |
+      if not a <= q <= b:
+    replace: |
+      if not a - 10 <= q <= b + 10:
+    kills:
+      - "tests/robobk/test_hostile_config.py::test_a_configuration_outside_what_was_verified_is_refused_before_any_motion[via beyond the joint limits]"
