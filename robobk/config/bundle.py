@@ -19,7 +19,7 @@ that composition from an *actual* configuration before it is checked:
 The properties are ``models/composed.properties.yaml`` (P1–P9) plus one made for the bound
 model, **P9e**: every pending fault reaches the e-stop place (``safety.estop_place``) on every
 path.  :func:`verify_bundle` checks it all before any motion (``plan_meal``: ``simulate``,
-``run``, ``serve`` and the campaign), in about a second for the shipped files (160
+``run``, ``serve`` and the campaign), in milliseconds for the shipped files (160
 markings), once per process for each bundle's content.
 
 Examples
@@ -159,6 +159,49 @@ def bundle_digest(net, config, limits) -> str:
 _CACHE: dict = {}
 
 
+def _graph(model, max_states: int = 200_000):
+    """The reachability graph of a small model, explored in plain Python.
+
+    ``petri.fast`` compiles its search for each net (seconds); for the bound model's 160
+    markings the plain breadth-first search of :func:`petri.statespace.explore` takes
+    milliseconds.  The result has what :func:`petri.ctl.check` reads.
+    """
+    import numpy as np
+    from petri.fast import ReachabilityGraph
+    from petri.statespace import explore
+
+    ss = explore(model, max_states)
+    n = ss.num_states
+    marks = np.array(ss.markings, dtype=np.int64).reshape(n, len(model.places))
+    src = np.array([e[0] for e in ss.edges], dtype=np.int64)
+    offsets = np.searchsorted(src, np.arange(n + 1)).astype(np.int64)
+    dst = np.array([e[2] for e in ss.edges], dtype=np.int64)
+    trans = np.array([e[1] for e in ss.edges], dtype=np.int64)
+    pred = np.array([p for p, _ in ss.parent], dtype=np.int64)
+    pred_t = np.array([t for _, t in ss.parent], dtype=np.int64)
+    return _SmallGraph(model, None, marks, pred, pred_t, offsets, dst, trans, len(ss.edges), 0.0)
+
+
+def _small_graph_class():
+    from petri.fast import ReachabilityGraph
+
+    class SmallGraph(ReachabilityGraph):
+        def marking(self, i):
+            return tuple(int(x) for x in self.states[i])
+
+        def marking_array(self):
+            return self.states
+
+        def tokens(self, place):
+            return self.states[:, self.net.place_index[place]]
+
+    return SmallGraph
+
+
+def _SmallGraph(*args):
+    return _small_graph_class()(*args)
+
+
 def _verdicts(digest, net, config, limits):
     if digest in _CACHE:
         return _CACHE[digest]
@@ -166,12 +209,11 @@ def _verdicts(digest, net, config, limits):
         _CACHE.clear()
     from petri.ctlparse import parse
     from petri.ctl import check
-    from petri.fast import reachability_graph
     from verification.properties import load_properties
 
     model, faults = bound_model(net, config, limits)
     props = load_properties(COMPOSED_PROPERTIES, model)
-    g = reachability_graph(model, 200_000)
+    g = _graph(model)
     out = {}
     for p in props.properties:
         r = check(g, p.tree)
