@@ -167,7 +167,6 @@ def _graph(model, max_states: int = 200_000):
     milliseconds.  The result has what :func:`petri.ctl.check` reads.
     """
     import numpy as np
-    from petri.fast import ReachabilityGraph
     from petri.statespace import explore
 
     ss = explore(model, max_states)
