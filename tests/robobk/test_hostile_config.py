@@ -226,7 +226,7 @@ VERIFIED_CASES = {
                            ["underscores", "'1_0'"]),
     "yes for true": ("supervisor.yaml", [(r"check_invariants: true", "check_invariants: yes")],
                      ["true or false", "'yes'"]),
-    "no head motion": ("scenario.yaml", [(r"stand_off_mm: 58.0", "stand_off_mm: 45.0"),
+    "no head motion": ("scenario.yaml", [(r"stand_off_mm: 67.0", "stand_off_mm: 45.0"),
                                          (r"head_motion_mm: 12.0", "head_motion_mm: 0")],
                        ["feeding.head_motion_mm", "at least 12 mm", "0 mm"]),
     "approach through the head": (
