@@ -139,19 +139,25 @@ def test_an_external_camera_that_stops_is_the_fault_camera_lost(tmp_path):
 
 def test_a_low_face_mesh_score_is_no_detection(monkeypatch):
     """BlazeFace boxes the astronaut, but when the face mesh scores the crop below
-    ``min_mesh_score`` (it does not see a face there) nothing is detected: not from a box,
-    and not from the tracked crop of the frame before."""
+    ``min_mesh_score`` (it does not see a face there) nothing is detected: not from the
+    tracked crop of the frame before, and not from a box."""
     img = cv2.cvtColor(cv2.imread(str(SKDATA / "astronaut.png")), cv2.COLOR_BGR2RGB)
     det = MeshFaceDetector()
     (face,) = det.detect(img)                          # a real face: found, and tracked
-    assert face.confidence >= det.p.min_mesh_score and det._last_roi is not None
+    assert face.confidence >= det.p.min_mesh_score and len(det._last_rois) == 1
+    boxes = MeshFaceDetector._boxes
     real = MeshFaceDetector._mesh_at
+    # the tracked crop alone (BlazeFace sees nothing): the mesh's score decides
+    monkeypatch.setattr(MeshFaceDetector, "_boxes", lambda self, *a: [])
+    (again,) = det.detect(img)                         # kept by its own mesh score
+    assert again.confidence >= det.p.min_mesh_score and len(det._last_rois) == 1
     monkeypatch.setattr(MeshFaceDetector, "_mesh_at",
                         lambda self, *a: (real(self, *a)[0], 0.9 * self.p.min_mesh_score))
-    assert det.detect(img) == []                       # the tracked crop, then every box
-    assert det._last_roi is None
+    assert det.detect(img) == [] and det._last_rois == []
+    # a box alone (nothing tracked): the mesh's score decides
+    monkeypatch.setattr(MeshFaceDetector, "_boxes", boxes)
     det.reset()
-    assert det.detect(img) == []
+    assert det.detect(img) == [] and det._last_rois == []
     assert len(det._boxes(img)) >= 1                   # BlazeFace alone still boxes it
 
 
