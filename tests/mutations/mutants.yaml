@@ -91,7 +91,7 @@ mutations:
     mechanism: the campaign runner leaves the firmware-side layer's violations out of a scenario's result
     file: robobk/campaign/runner.py
     find: "        violations += layer.violations\n"
-    replace: ""
+    replace: "        pass\n"
     kills:
       - tests/safety/test_sim_faults_checks.py::test_the_firmware_sides_violations_join_the_scenarios_result
 

@@ -149,6 +149,9 @@ def test_a_live_loop_never_trips_the_host_watchdog(plan):
     sup = a.supervisor
     sup.post("u1", source="user")
     sup.run(meal_ended(plant, 0.5), 300.0)
+    # kicked at the last step, on the plant's clock (its thread looks on the wall clock, and a
+    # meal on the ideal plant may end before it looks: this is the check that cannot miss)
+    assert plant.now() > 10 * sup.watchdog.timeout_s and sup.watchdog.alive()
     sup.close()
     assert sup.watchdog.started and not sup.watchdog.tripped
     assert not [r for r in sup.log.records if r.get("event", {}).get("source") == "watchdog"]

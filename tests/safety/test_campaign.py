@@ -164,12 +164,15 @@ def test_scenarios_are_drawn_from_the_seed_and_index_alone():
 
 
 @pytest.mark.parametrize("args, what", [
-    (["--scenarios", "0"], "--scenarios: expected a positive integer, found 0"),
-    (["--jobs", "0"], "--jobs: expected a positive integer, found 0"),
+    (["--scenarios", "0"], "--scenarios: expected an integer within 1..100000, found 0"),
+    (["--jobs", "0"], "--jobs: expected an integer within 1..{cpus} (the CPUs this machine gives this process), found 0"),
     (["--supervisor", "/nonexistent/sup.yaml"], "--supervisor: expected an existing file"),
     (["--cluster", "tcp://127.0.0.1:9", "--scenarios", "1"], "expected a running Dask scheduler"),
 ])
 def test_bad_flags_exit_2_with_one_message(tmp_path, capsys, monkeypatch, args, what):
+    from robobk.commands.safety import MAX_JOBS, local_cpus
+
+    what = what.format(cpus=min(MAX_JOBS, local_cpus()))
     monkeypatch.setattr("robobk.campaign.engine.CONNECT_TIMEOUT_S", 2.0)
     assert main(["safety", "--out", str(tmp_path), "--quiet"] + args) == 2
     err = capsys.readouterr().err
