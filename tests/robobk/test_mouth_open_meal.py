@@ -36,7 +36,9 @@ def test_a_person_who_never_opens_the_mouth_gets_no_approach():
         if gate is not None and gate.ready is not None:
             waiting.append(sup.now())           # centred: only the mouth holds the approach
 
-    r = run_meal(bites=1, person="closed_mouth", camera=True, mouth_open=True, max_sim_s=34.0,
+    # the face is centred and placed (views along joint 1) by ~30 s; X4 then waits up to the
+    # option's wait_s (60 s) for the mouth, so 40 s leaves ~10 s of waiting on a closed mouth
+    r = run_meal(bites=1, person="closed_mouth", camera=True, mouth_open=True, max_sim_s=40.0,
                  progress=watch)
     s = r.summary
     assert s["final_place"] == "X4" and s["bites_delivered"] == 0 and s["violations"] == []

@@ -73,8 +73,10 @@ def test_collision_check_fails_when_the_person_moves_into_the_arm(tmp_path):
     models = tmp_path / "models"
     shutil.copytree(MODELS_DIR, models)
     f = models / "scene.dmd.yaml"
+    # closer and higher: the arm's feeding poses run into the person; 0.21 m out (not nearer)
+    # keeps the approach start (mouth + stand-off + approach) in front of the base's axis
     f.write_text(f.read_text().replace("translation: [0.33, 0.0, 0.32]",
-                                       "translation: [0.20, 0.0, 0.40]"))
+                                       "translation: [0.21, 0.0, 0.40]"))
     sc = load_scenario(models / "scenario.yaml")
     from robobk.config.poses import pose_sequence
 
