@@ -183,26 +183,43 @@ def test_an_image_beyond_the_pixel_budget_is_refused_before_it_is_decoded(tmp_pa
     import subprocess
     import sys
 
-    folder = tmp_path / "frames"
+    if not Path("/proc/self/status").exists():
+        pytest.skip("a process's own peak memory is read from /proc (Linux)")
+    folder, small = tmp_path / "frames", tmp_path / "small"
     folder.mkdir()
+    small.mkdir()
     png = _huge_png(folder / "big.png")
     assert png.stat().st_size < 1_000_000
+    tiny = small / "tiny.png"
+    cv2.imwrite(str(tiny), np.full((48, 64, 3), 128, np.uint8))
     root = Path(__file__).resolve().parents[2]
-    argv = {"vision detect": ["vision", "detect", str(png)],
-            "camera folder": ["vision", "live", "--camera", str(folder), "--max-frames", "1"],
-            "calibrate": ["calibrate", "intrinsics", "--board", "9x6", "--square", "0.025",
-                          "--out", str(tmp_path / "cam.yaml"), str(png)]}[reader]
-    # the command, then its peak resident memory (decoding alone would take 256 MB)
-    code = ("import resource, sys; from robobk.cli import main; c = main(sys.argv[1:]); "
-            "sys.stderr.write('maxrss_kb=%d' % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); "
-            "sys.exit(c)")
-    r = subprocess.run([sys.executable, "-c", code, *argv], cwd=root, capture_output=True,
-                       text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
-    err, _, rss = r.stderr.rpartition("maxrss_kb=")
-    assert r.returncode == 2, r.stderr
+
+    def run(folder, png):
+        """The command on ``png`` (in ``folder``): its exit code, stderr and peak resident kB."""
+        argv = {"vision detect": ["vision", "detect", str(png)],
+                "camera folder": ["vision", "live", "--camera", str(folder), "--max-frames", "1"],
+                "calibrate": ["calibrate", "intrinsics", "--board", "9x6", "--square", "0.025",
+                              "--out", str(folder / "cam.yaml"), str(png)]}[reader]
+        # the peak of this process's own memory (VmHWM): ru_maxrss would also count the
+        # memory of the process that started it (Linux keeps it across fork and exec)
+        code = ("import sys; from robobk.cli import main; c = main(sys.argv[1:]); "
+                "hwm = [l.split()[1] for l in open('/proc/self/status') if l.startswith('VmHWM:')]; "
+                "sys.stderr.write('maxrss_kb=%s' % hwm[0]); sys.exit(c)")
+        r = subprocess.run([sys.executable, "-c", code, *argv], cwd=root, capture_output=True,
+                           text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
+        err, _, rss = r.stderr.rpartition("maxrss_kb=")
+        assert rss.strip().isdigit(), r.stderr
+        return r.returncode, err, int(rss)
+
+    code, err, rss = run(folder, png)
+    assert code == 2, err
     assert "big.png" in err and "at most 33177600 pixels" in err and "16000 x 16000" in err, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
-    assert int(rss) < 400_000, f"peak memory {int(rss) // 1024} MB"
+    # the same command on a tiny image (read, decoded, worked on) is the baseline: decoding
+    # the huge one would add 256 MB on top of it
+    _, tiny_err, base = run(small, tiny)
+    assert "Traceback" not in tiny_err, tiny_err
+    assert rss < base + 128 * 1024, f"peak memory {rss // 1024} MB, {base // 1024} MB on a tiny image"
 
 
 def test_read_image_checks_the_header_before_decoding(tmp_path):
