@@ -183,7 +183,7 @@ def test_the_persons_eye_spacing_scales_the_distance_the_camera_estimates():
     asm.meal.perception = CameraPerception()              # a meal whose vision reads pixels
     vision = asm.meal.perception.vision
     image = cv2.resize(data.astronaut(), (640, 640))
-    before = vision.detector.detect(image, fx=600.0)[0].distance_m
+    before = vision.detector.detect(image, fx=600.0)[0]
     assert current_settings(asm)["eye_distance_mm"] == 63.0
     for bad, words in [(44.0, "expected at least 45"), (81.0, "expected at most 80"),
                        (float("nan"), "expected a number")]:
@@ -193,5 +193,11 @@ def test_the_persons_eye_spacing_scales_the_distance_the_camera_estimates():
     ok, values = apply_settings(asm, cfg, "X0", {"eye_distance_mm": 58.0})
     assert ok and values["eye_distance_mm"] == 58.0
     vision.detector.reset()
-    after = vision.detector.detect(image, fx=600.0)[0].distance_m
-    assert after == pytest.approx(before * 58.0 / 63.0, rel=1e-6)
+    after = vision.detector.detect(image, fx=600.0)[0]
+    # the same face, measured again (the detector searches its tiles only on some searches,
+    # so its eyes may land a few tenths of a pixel apart): distance × eye spacing in pixels
+    # is fx × the eye spacing set, which scales by 58/63
+    assert after.eye_px == pytest.approx(before.eye_px, rel=0.02)
+    assert after.distance_m * after.eye_px == pytest.approx(
+        before.distance_m * before.eye_px * 58.0 / 63.0, rel=1e-6)
+    assert after.distance_m == pytest.approx(600.0 * 0.058 / after.eye_px, rel=1e-6)
