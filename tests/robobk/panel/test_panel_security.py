@@ -4,8 +4,16 @@ server, no browser."""
 from __future__ import annotations
 
 import asyncio
+from concurrent.futures import ThreadPoolExecutor
 
 from robobk.panel.security import Guard, GuardMiddleware
+
+
+def _run(coro):
+    """Run ``coro`` to its end on a new event loop in a thread of its own, so an event loop
+    another test left running in this thread (a browser driven synchronously) is no matter."""
+    with ThreadPoolExecutor(1) as pool:
+        return pool.submit(asyncio.run, coro).result()
 
 
 def _call(guard, method="POST", host="127.0.0.1:8321", origin=None, ws=False,
@@ -31,7 +39,7 @@ def _call(guard, method="POST", host="127.0.0.1:8321", origin=None, ws=False,
     async def send(msg):
         sent.append(msg)
 
-    asyncio.run(GuardMiddleware(app, guard)(scope, receive, send))
+    _run(GuardMiddleware(app, guard)(scope, receive, send))
     if reached:
         return 200
     start = [m for m in sent if m["type"].endswith("response.start")]
@@ -71,7 +79,7 @@ def test_an_origin_on_another_port_of_this_machine_is_not_the_panel():
                  "headers": [(b"host", b"192.0.2.7:8321"), (b"origin", origin.encode()),
                              (b"authorization", auth.encode()),
                              (b"content-type", b"application/json")]}
-        asyncio.run(GuardMiddleware(app, t)(scope, receive, send))
+        _run(GuardMiddleware(app, t)(scope, receive, send))
         return 200 if reached else sent[0]["status"]
 
     assert with_token("http://192.0.2.7:8321") == 200
