@@ -183,8 +183,8 @@ def test_an_image_beyond_the_pixel_budget_is_refused_before_it_is_decoded(tmp_pa
     import subprocess
     import sys
 
-    if not Path("/proc/self/status").exists():
-        pytest.skip("a process's own peak memory is read from /proc (Linux)")
+    # a process's own peak memory is read from /proc (Linux): no such file fails, never skips
+    assert Path("/proc/self/status").exists(), "/proc/self/status is needed to read peak memory"
     folder, small = tmp_path / "frames", tmp_path / "small"
     folder.mkdir()
     small.mkdir()
