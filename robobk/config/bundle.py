@@ -208,7 +208,7 @@ def _verdicts(digest, net, config, limits):
         _CACHE.clear()
     from petri.ctlparse import parse
     from petri.ctl import check
-    from verification.properties import load_properties
+    from petri.properties import load_properties
 
     model, faults = bound_model(net, config, limits)
     props = load_properties(COMPOSED_PROPERTIES, model)

@@ -72,7 +72,7 @@ RUN_CASES = {
                                       .read_text().replace("  check_invariants: true",
                                                            "  check_invariants: true\n"
                                                            "  bindings: {X5: no_such_action}"))],
-        ["place 'X5' binds to action 'no_such_action'"]),
+        ["supervisor.bindings.X5", "found 'no_such_action'"]),
     "park beyond the joint limits": (
         lambda d: ["--hardware", _write(d, "hardware.yaml", PARK_BEYOND)],
         ["hardware.yaml, line 1 (park_steps.0)", "J1 -180..180 deg", "J1 at 300.0 deg (4000 steps)"]),

@@ -332,7 +332,7 @@ def test_supervisor_files(tmp_path_factory, text):
 #: port is opened.
 UNSAFE_SUPERVISOR = [
     ("the e-stop becomes a pause", "emergency_label: u8", "emergency_label: u10",
-     "supervisor.event_signals.estop_pressed"),
+     "supervisor.emergency_label"),
     ("the e-stop mapped to the pause", "estop_pressed: u8", "estop_pressed: u10",
      "supervisor.event_signals.estop_pressed"),
     ("a stall starts the meal", "stall: u8", "stall: u1", "supervisor.event_signals.stall"),
