@@ -293,12 +293,13 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None)
 
     poses, params = load_poses(), load_feeding_params()
     pp = params.placement
-    meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=params, arm=plant.arm)
+    per = CameraPerception(arm=plant.arm)
+    meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=params, arm=plant.arm,
+                perception=per)
     u = np.asarray(plant.scenario.feeding.approach_direction, float)
     u = u / np.linalg.norm(u)
     rng = np.random.default_rng(seed)
     rows = []
-    per = CameraPerception(arm=plant.arm)
     cam = per.camera
     for _ in range(n):
         seat = rng.uniform([-0.01, -0.02, -0.01], [0.01, 0.02, 0.01])

@@ -19,7 +19,8 @@ Examples
 >>> plan.net.name, plan.scenario.feeding.stand_off_mm, round(plan.spoon_reach_m, 4)
 ('feeding', 67.0, 0.0238)
 >>> from robobk.plants.ideal import IdealPlant
->>> a = assemble(plan, IdealPlant(q0=plan.poses["home"]))
+>>> from robobk.sim.perception import SimulatedPerception
+>>> a = assemble(plan, IdealPlant(q0=plan.poses["home"]), perception=SimulatedPerception())
 >>> a.supervisor.place, a.meal.bites
 ('X0', 1)
 """
@@ -171,8 +172,8 @@ def assemble(plan: MealPlan, plant, log=None, meta=None, twin=None, actions=None
     ``actions(feeding_actions, meal)``, when given, returns the action table to bind
     (the panel adds its open-mouth variants this way).  ``perception`` answers the
     actions' ``face(frame, q)`` and ``food(frame, q)``
-    (:class:`robobk.vision.perception.CameraPerception` on pixels; default the simulated
-    sensor of :mod:`robobk.sim.perception`).
+    (:class:`robobk.vision.perception.CameraPerception` on pixels, or the simulated sensor
+    of :mod:`robobk.sim.perception` chosen for a simulation): required, there is no default.
     """
     from .feeding.actions import Meal, feeding_actions
     from .supervisor import MemoryLog, Supervisor, Watchdog

@@ -47,9 +47,10 @@ def register(subparsers) -> None:
     p.add_argument("--no-twin", action="store_true", help="no Drake digital twin")
     p.add_argument("--camera", metavar="SRC", default=None,
                    help="the arm camera: index (0), device (/dev/video0), URL, video or image "
-                        "folder (default: the twin's rendered view)")
+                        "folder (required on a real arm; with --port sim the default is the "
+                        "twin's rendered view)")
     p.add_argument("--no-camera", action="store_true",
-                   help="no detectors: the twin's simulated sensor stands in (simulation only)")
+                   help="no detectors: the twin's simulated sensor stands in (--port sim only)")
     p.add_argument("--camera-file", metavar="FILE", default=None,
                    help="the camera's intrinsics and mount (default models/camera.yaml)")
     p.add_argument("--max-time", type=number(0, 1e6), default=None, metavar="S",
@@ -76,10 +77,11 @@ def _dry_assemble(plan) -> None:
     the action table) fails here, before a serial port is opened."""
     from ..meal import assemble
     from ..plants.ideal import IdealPlant
+    from ..sim.perception import SimulatedPerception
 
     plant = IdealPlant(q0=plan.poses["home"])
     try:
-        assemble(plan, plant)
+        assemble(plan, plant, perception=SimulatedPerception())   # bound, never stepped
     finally:
         plant.close()
 
@@ -128,6 +130,14 @@ def run(args) -> int:
     if person is not None and args.person is not None:
         check_person_script(plan.net, person, args.person)
     _dry_assemble(plan)                    # bindings, actions, the supervisor: before the port
+    if real_arm and (args.no_camera or (args.camera is None and not args.no_twin)):
+        # a real arm acts on its own camera: the twin's rendered view and the simulated sensor
+        # see the twin's invented person, not the one in front of the spoon (without a twin
+        # and a camera the arm sees no face at all, and never approaches)
+        raise RobobkError("--camera: a real arm acts on its own camera; expected --camera SRC "
+                          "(an index, a device, a URL, a video or an image folder), found "
+                          + ("--no-camera" if args.no_camera else "none")
+                          + " (the twin's view and the simulated sensor are for --port sim only)")
     source = None
     if args.camera:
         from ..vision.sources import open_source

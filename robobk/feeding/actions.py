@@ -125,15 +125,18 @@ class Meal:
     mouth: object = None                  # nominal mouth point (for the speed governor)
     bite_times: list = field(default_factory=list)
     spoon_reach_m: float | None = None    # the bowl's farthest point from its centre (None: URDF)
-    perception: object = None             # face(frame, q), food(frame, q); None: the simulated sensor
+    perception: object = None             # face(frame, q), food(frame, q): required, never a default
     faces_lost: int = 0                   # approaches paused because the face was lost
     placement: object = None              # the last robobk.vision.triangulate.Placement
 
     def __post_init__(self):
         self.arm = self.arm or default_arm()
         if self.perception is None:
-            from ..sim.perception import SimulatedPerception
-            self.perception = SimulatedPerception()
+            # ground truth never decides by default: the runner names what the actions see
+            # (CameraPerception on pixels, or the simulated sensor chosen for a simulation)
+            raise TypeError("Meal: perception is required (robobk.vision.perception."
+                            "CameraPerception, or robobk.sim.perception.SimulatedPerception "
+                            "chosen explicitly for a simulation)")
         if self.spoon_reach_m is None:
             self.spoon_reach_m = spoon_bowl_reach(self.scenario, self.arm)
 

@@ -80,6 +80,10 @@ def assemble(plant: str = "drake", bites: int = 3, port: str | None = None, scen
         raise RobobkError(f"plant: expected one of {', '.join(PLANTS)}, found {plant!r}")
     if plant == "serial" and not port:
         raise RobobkError("--port: expected a serial port, a pyserial URL or 'sim', found none")
+    if plant == "serial" and port != "sim" and camera_source is None:
+        # a real arm acts on its own camera, never on the twin's view of an invented person
+        raise RobobkError("--camera: a real arm acts on its own camera; expected --camera SRC "
+                          "(an index, a device, a URL, a video or an image folder), found none")
     plan = meals.plan_meal(bites, scenario, firmware=plant == "serial")
     if panel is None:
         from .config import load_panel_config
@@ -122,6 +126,11 @@ def assemble(plant: str = "drake", bites: int = 3, port: str | None = None, scen
                 p = ExternalCamera(p, camera_source, load_vision_params().stale_s)
         if camera or external:
             perception = CameraPerception(bowl_W=drake.bowl_W, arm=p.arm)
+    if perception is None:
+        # chosen, not defaulted: a simulated arm without a camera (or the ideal plant, which
+        # renders nothing); a real arm has its camera (checked above)
+        from ..sim.perception import SimulatedPerception
+        perception = SimulatedPerception()
     log = JsonlLog(log_path) if log_path is not None else MemoryLog()
     info = {"runner": "robobk serve", "plant": plant, "port": port, "bites": bites,
             "person": script.name, "mouth_open": mouth_open, **(meta or {})}

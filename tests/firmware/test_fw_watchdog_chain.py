@@ -17,6 +17,7 @@ import pytest
 from robobk.hardware import Alarm
 from robobk.hardware.protocol_gen import F_CPU, WATCHDOG_MS
 from robobk.meal import HOST_WATCHDOG_S, assemble, plan_meal
+from robobk.sim.perception import SimulatedPerception
 from robobk.supervisor import Action
 
 #: how long the loop hangs (simulated seconds): past the host watchdog and the firmware's
@@ -57,7 +58,7 @@ def hung_meal():
     plant = SerialPlant("sim", options=load_options(None, plan.poses["home"]))
     record = {}
     try:
-        a = assemble(plan, plant,
+        a = assemble(plan, plant, perception=SimulatedPerception(),
                      actions=lambda table, meal: {**table, "search_food": lambda: HangTheLoop(record)})
         sup = a.supervisor
         sup.post("u1", source="user")

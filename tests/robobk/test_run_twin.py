@@ -7,6 +7,7 @@ replaced by the check itself: the command is wired up exactly as on the arm."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from robobk import meal as meal_mod
 from robobk.cli import main
@@ -34,7 +35,18 @@ class StandInArm:
         pass
 
 
-def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatch, capsys):
+def _recording(tmp_path):
+    """A folder of frames standing in for the arm's camera (a real arm needs one)."""
+    import cv2
+
+    folder = tmp_path / "camera"
+    folder.mkdir()
+    cv2.imwrite(str(folder / "0000.png"), np.full((480, 640, 3), 128, np.uint8))
+    return folder
+
+
+def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatch, capsys,
+                                                                        tmp_path):
     seen = {}
     real_assemble = meal_mod.assemble
 
@@ -56,9 +68,35 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatc
     monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
     monkeypatch.setattr(meal_mod, "assemble", assemble)
     monkeypatch.setattr(Supervisor, "run", run)
-    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--no-camera", "--json"])
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--camera", str(_recording(tmp_path)),
+                 "--json"])
     err = capsys.readouterr().err
     assert code == 1, err                                 # the stand-in run did not finish
     assert StandInArm.made[-1].twin is not None
     assert "P12" not in seen["before"]
     assert "P12" in seen["after"], seen
+
+
+@pytest.mark.parametrize("argv", [["--no-camera"], []], ids=["no-camera", "twin's view"])
+def test_a_real_arm_never_acts_on_the_twins_view_or_the_simulated_sensor(monkeypatch, capsys,
+                                                                          argv):
+    """On a real port the actions see the arm's own camera: ``--no-camera`` (the simulated
+    sensor reading the twin's truth) and no ``--camera`` beside a twin (the twin's rendered
+    view of an invented person) are refused before the port is opened."""
+    StandInArm.made.clear()
+    monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and "--camera: a real arm acts on its own camera" in err, err
+    assert StandInArm.made == []
+
+
+def test_a_meal_has_no_default_perception():
+    """Ground truth never decides by default: a meal built without naming what its actions
+    see is refused, so no runner falls back to the simulated sensor."""
+    from robobk.config.poses import load_poses
+    from robobk.config.scenario import default_scenario
+    from robobk.feeding.actions import Meal
+
+    with pytest.raises(TypeError, match="perception is required"):
+        Meal(bites=1, poses=load_poses(), scenario=default_scenario())

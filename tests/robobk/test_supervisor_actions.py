@@ -11,11 +11,13 @@ from robobk.motion import trapezoid
 from robobk.config.poses import load_poses
 from robobk.config.scenario import default_scenario, mouth_position
 from robobk.feeding.actions import FeedingParams, Meal, load_feeding_params
+from robobk.sim.perception import SimulatedPerception
 
 
 @pytest.fixture(scope="module")
 def meal():
-    return Meal(bites=1, poses=load_poses(), scenario=default_scenario(), params=load_feeding_params())
+    return Meal(bites=1, poses=load_poses(), scenario=default_scenario(), params=load_feeding_params(),
+                perception=SimulatedPerception())
 
 
 def spoon_speeds(traj, n=2000):
@@ -50,7 +52,8 @@ def test_the_straight_approach_and_retract_are_governed_too():
 
     sc = default_scenario()
     fast = replace(sc, feeding=replace(sc.feeding, linear_speed_mm_s=90.0, linear_accel_mm_s2=200.0))
-    m = Meal(bites=1, poses=load_poses(), scenario=fast, params=load_feeding_params())
+    m = Meal(bites=1, poses=load_poses(), scenario=fast, params=load_feeding_params(),
+             perception=SimulatedPerception())
     m.face = FaceDetection(320.0, 240.0, (0.0, 0.0), 0.2, tuple(mouth_position()))
     line = ApproachMouth(m).plan(None)[1]
     v, d = spoon_speeds(line)
@@ -70,7 +73,8 @@ def test_the_approach_is_slow_all_the_way_even_to_a_face_placed_wrong():
     from robobk.sim.perception import FaceDetection
 
     sc = default_scenario()
-    m = Meal(bites=1, poses=load_poses(), scenario=sc, params=load_feeding_params())
+    m = Meal(bites=1, poses=load_poses(), scenario=sc, params=load_feeding_params(),
+             perception=SimulatedPerception())
     u = np.asarray(sc.feeding.approach_direction, float)
     wrong = mouth_position() - 0.03 * u / np.linalg.norm(u)
     m.face = FaceDetection(320.0, 240.0, (0.0, 0.0), 0.2, tuple(wrong))
@@ -115,9 +119,11 @@ def test_the_governor_reaches_as_far_as_the_spoon_bowls_edge():
     line = cartesian_line(a, b, 0.0, "up", v_lin=0.2, a_lin=0.5)
     v, d = spoon_speeds(line)
     assert d.min() > zone and v.max() > 0.05
-    bare = Meal(bites=1, poses=load_poses(), scenario=sc, params=params, spoon_reach_m=0.0)
+    bare = Meal(bites=1, poses=load_poses(), scenario=sc, params=params, spoon_reach_m=0.0,
+                perception=SimulatedPerception())
     assert bare.govern(line).duration == line.duration                 # the centre alone: untouched
-    full = Meal(bites=1, poses=load_poses(), scenario=sc, params=params)  # reach from the URDF
+    full = Meal(bites=1, poses=load_poses(), scenario=sc, params=params,  # reach from the URDF
+                perception=SimulatedPerception())
     assert full.spoon_reach_m == reach
     v2, _ = spoon_speeds(full.govern(line))
     assert v2.max() <= params.near_face_speed_mps * 1.05

@@ -13,6 +13,7 @@ import time
 import pytest
 
 from robobk.meal import HOST_WATCHDOG_S, assemble, plan_meal
+from robobk.sim.perception import SimulatedPerception
 from robobk.plants.ideal import IdealPlant
 from robobk.supervisor import Action, Supervisor, SupervisorConfig, Watchdog
 
@@ -121,7 +122,8 @@ def test_the_assembly_starts_the_host_watchdog_on_the_plants_clock(plan):
     first step, kicked at every step and stopped with the supervisor; a loop hung in X1
     gets its u8 from it."""
     plant = IdealPlant(q0=plan.poses["home"])
-    a = assemble(plan, plant, actions=lambda table, meal: {**table, "search_food": _HangOnce})
+    a = assemble(plan, plant, actions=lambda table, meal: {**table, "search_food": _HangOnce},
+                 perception=SimulatedPerception())
     sup = a.supervisor
     wd = sup.watchdog
     assert isinstance(wd, Watchdog) and wd.timeout_s == HOST_WATCHDOG_S
@@ -145,7 +147,7 @@ def test_a_live_loop_never_trips_the_host_watchdog(plan):
     from robobk.meal import meal_ended
 
     plant = IdealPlant(q0=plan.poses["home"])
-    a = assemble(plan, plant)
+    a = assemble(plan, plant, perception=SimulatedPerception())
     sup = a.supervisor
     sup.post("u1", source="user")
     sup.run(meal_ended(plant, 0.5), 300.0)
