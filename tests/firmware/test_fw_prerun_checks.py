@@ -104,6 +104,27 @@ def test_run_checks_every_file_before_the_port_is_opened(tmp_path, capsys, monke
     assert rec.OPENED == [] and bytes(rec.WRITTEN) == b""      # never opened, not one byte
 
 
+def test_run_binds_the_supervisor_before_the_port_is_opened(tmp_path, capsys, monkeypatch):
+    """What only the supervisor checks (a place whose action has no implementation in the
+    code's action table; the files are all valid) fails before the port: robobk run binds
+    the supervisor once on the ideal plant first."""
+    from robobk.feeding import actions as feeding
+
+    rec = _recorder(monkeypatch)
+    real = feeding.feeding_actions
+
+    def without_the_approach(meal):
+        table = dict(real(meal))
+        del table["approach_mouth"]
+        return table
+
+    monkeypatch.setattr(feeding, "feeding_actions", without_the_approach)
+    code = main(["run", "--port", "recorder://arm", "--bites", "1", "--no-twin"])
+    err = capsys.readouterr().err
+    assert code == 2 and "binds to action 'approach_mouth'" in err, err
+    assert rec.OPENED == [] and bytes(rec.WRITTEN) == b""
+
+
 DOCTOR_CASES = {
     "park beyond the joint limits": (
         lambda d: ["--hardware", _write(d, "hardware.yaml", PARK_BEYOND)], ["(park_steps.0)"]),

@@ -186,4 +186,4 @@ mutations:
     find: "    _dry_assemble(plan) "
     replace: "    pass "
     kills:
-      - "tests/firmware/test_fw_prerun_checks.py::test_run_checks_every_file_before_the_port_is_opened[a place bound to an unknown action]"
+      - tests/firmware/test_fw_prerun_checks.py::test_run_binds_the_supervisor_before_the_port_is_opened
