@@ -133,25 +133,39 @@ def _minimal_support_split(zero, new):
     """Keep the rows whose support contains no other row's support (and one row per support).
 
     ``zero`` rows are already minimal among themselves, so each is compared
-    with the new rows only; new rows are compared with every kept row.
+    with the new rows only; new rows are compared with every kept row.  A kept
+    support can lie inside ``s`` only if each of its indices is in ``s``: kept
+    supports are indexed (as bit masks) by their index the fewest rows share,
+    so each row is compared with the supports indexed under its own indices
+    alone, not with every kept row.
     """
     if not new:
         return zero
     tagged = [(r, False) for r in zero] + [(r, True) for r in new]
     tagged.sort(key=lambda x: len(x[0][2]))
-    kept, kept_new_sup, kept_all_sup, seen = [], [], [], set()
+    kept, seen = [], set()
+    freq: dict[int, int] = {}
+    for r, _ in tagged:
+        for i in r[2]:
+            freq[i] = freq.get(i, 0) + 1
+    by_min_new: dict[int, list[int]] = {}       # rarest index -> masks of kept new rows
+    by_min_all: dict[int, list[int]] = {}       # ... of every kept row
     for r, is_new in tagged:
         s = r[2]
         if s in seen:
             continue
-        against = kept_all_sup if is_new else kept_new_sup
-        if any(k <= s for k in against):
+        bits = 0
+        for i in s:
+            bits |= 1 << i
+        against = by_min_all if is_new else by_min_new
+        if any(k & bits == k for e in s for k in against.get(e, ())):
             continue
         seen.add(s)
         kept.append(r)
-        kept_all_sup.append(s)
+        lo = min(s, key=lambda i: (freq[i], i))
+        by_min_all.setdefault(lo, []).append(bits)
         if is_new:
-            kept_new_sup.append(s)
+            by_min_new.setdefault(lo, []).append(bits)
     return kept
 
 

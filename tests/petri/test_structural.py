@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from petri import Net, Place, Transition
 from petri.behaviour import behaviour, home_states, is_live
@@ -144,3 +146,34 @@ def test_karp_miller_reports_unbounded_places():
                [Transition("t", inputs=["a"], outputs=["a", "b"]),
                 Transition("u", inputs={"b": 2}, outputs=["c"])], initial={"a": 1})
     assert coverability(grow)["unbounded"] == ["b", "c"]
+
+
+def _naive_split(zero, new):
+    """The definition: sort by support size, keep a row unless its support repeats a kept one
+    or a kept row's support (a new row's, for a ``zero`` row) lies inside it."""
+    tagged = sorted([(r, False) for r in zero] + [(r, True) for r in new], key=lambda x: len(x[0][2]))
+    kept, kinds = [], []
+    for r, is_new in tagged:
+        s = r[2]
+        if any(k[2] == s for k in kept):
+            continue
+        if any(k[2] <= s for k, kn in zip(kept, kinds) if is_new or kn):
+            continue
+        kept.append(r)
+        kinds.append(is_new)
+    return kept
+
+
+@settings(max_examples=300)
+@given(st.lists(st.frozensets(st.integers(0, 11), min_size=1, max_size=6), max_size=25),
+       st.lists(st.frozensets(st.integers(0, 11), min_size=1, max_size=6), min_size=1, max_size=25))
+def test_the_indexed_minimal_support_split_is_the_definitions(zero_sups, new_sups):
+    """The split indexes kept supports by their rarest element; it keeps exactly the rows the
+    quadratic definition keeps, in the same order."""
+    from petri.structural import _minimal_support_split
+
+    # ``zero`` rows are minimal among themselves (as the Farkas step hands them over)
+    zero = [({}, {}, s) for s in zero_sups if not any(o < s for o in zero_sups)]
+    zero = [r for i, r in enumerate(zero) if r[2] not in [q[2] for q in zero[:i]]]
+    new = [({}, {}, s) for s in new_sups]
+    assert [r[2] for r in _minimal_support_split(zero, new)] == [r[2] for r in _naive_split(zero, new)]
