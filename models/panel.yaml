@@ -9,9 +9,16 @@ controls:
   - {id: resume, name: Resume, offers: {X9: u1}}
   # where the net waits for the person: the bite is taken (X6), the person is back (X10)
   - {id: next, name: Next bite, offers: {X6: u6, X10: u7}}
-  # the e-stop was released: leave the latched stop for the confirmation place (X9)
-  - {id: release, name: Release stop, offers: {X8: u9}}
+  # leave the latched stop for the confirmation place (X9): the caregiver's alone, confirmed
+  # (the person's switch never offers it; the API needs "confirm": true)
+  - {id: release, name: Release stop, offers: {X8: u9}, caregiver: true}
   - {id: stop, name: Stop, offers: {"*": u8}}     # "*": wherever the net enables it
+# "Done eating": the meal ends and the arm moves away and parks, by these signals in turn
+# (each an event through the net, source user:web).  Mid-meal: pause (u10 -> X9), then the
+# confirmation (u1 -> X0: park).  At the mouth (X6): u6 (not counted as a bite) -> X7 retract,
+# which ends the meal (u10 -> X0).  Never in the latched stop (X8).
+done_eating: {X1: [u10, u1], X2: [u10, u1], X3: [u10, u1], X4: [u10, u1], X5: [u10, u1],
+              X6: [u6], X7: [], X9: [u1], X10: [u10]}
 stop_control: stop             # any authenticated client may use it (the others need control)
 heartbeat:
   timeout_s: 1.0               # the controlling client silent this long ...
@@ -29,3 +36,7 @@ mouth_open:                    # "open your mouth for the next bite" (simulate/s
 settings:
   max_bites: 10                # the bowl's portions (a meal never asks for more)
   eye_distance_mm: [45.0, 80.0]  # the person's eye spacing the page accepts (adults: ~50-75)
+connections:                   # so that a Stop always gets through (robobk/panel/gate.py)
+  max_open: 256                # open connections at most (and below the file limit less reserve_fds)
+  reserve_fds: 64              # file descriptors kept for the server's own files
+  slow_client_s: 10.0          # an HTTP connection must complete a request this soon

@@ -147,7 +147,10 @@ def run(args) -> int:
             camera.close()
         raise
     asm = session.asm
-    app = create_app(session, Guard(token=token, port=port))
+    from ..panel.gate import Gate, gated_h11
+
+    gate = Gate(panel.connections)
+    app = create_app(session, Guard(token=token, port=port), gate)
     shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
     shown = f"[{shown}]" if ":" in shown else shown
     print(f"robobk serve: {plant} plant ({asm.mode}), {args.bites} bites, log {log_path}", flush=True)
@@ -159,6 +162,7 @@ def run(args) -> int:
               f"(on this machine http://{shown}:{port}/?token={token})", flush=True)
     print("robobk serve: Ctrl-C ends the meal (stop, drives off)", flush=True)
     server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws="websockets-sansio",
+                                           http=gated_h11(gate), backlog=gate.max_open,
                                            lifespan="on", timeout_graceful_shutdown=2))
     try:
         server.run(sockets=[sock])

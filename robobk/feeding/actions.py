@@ -128,6 +128,11 @@ class Meal:
     perception: object = None             # face(frame, q), food(frame, q); None: the simulated sensor
     faces_lost: int = 0                   # approaches paused because the face was lost
     placement: object = None              # the last robobk.vision.triangulate.Placement
+    ended: bool = False                   # the person said "done eating": no more bites
+
+    def new_meal(self) -> None:
+        """Begin the meal again (the page's Start meal after a finished one): no bite yet."""
+        self.bites_delivered, self.bite_times, self.ended = 0, [], False
 
     def __post_init__(self):
         self.arm = self.arm or default_arm()
@@ -139,7 +144,7 @@ class Meal:
 
     @property
     def finished(self) -> bool:
-        return self.bites_delivered >= self.bites
+        return self.ended or self.bites_delivered >= self.bites
 
     @property
     def scale(self) -> float:

@@ -7,6 +7,7 @@
 ``POST /api/events``       ``{"signal": "u1"}`` → the supervisor's answer (fired or rejected)
 ``GET|PUT /api/settings``  bites, approach speed, stand-off, and their verified limits
 ``POST /api/control``      ``{"action": "claim"|"release"}``: the one controlling client
+``POST /api/meal``         ``{"action": "done"}``: Done eating (the meal ends, the arm parks)
 ``POST /api/heartbeat``    the controlling client is still there (the page uses the socket)
 ``GET /api/config``        the controls, single-switch timings, heartbeat period
 ``GET /api/net.svg``       the net drawn from the net file
@@ -32,6 +33,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import hashlib
 import json
 import time
 from importlib import resources
@@ -86,16 +88,52 @@ class Hub:
             q.put_nowait(state)
 
 
-def _client(request) -> str:
-    c = request.headers.get("x-robobk-client") or "api"
-    return c[:64]
+#: the shortest client id that may hold the seat: a secret (the page makes 128 random
+#: bits), never shown to another client; a shorter or missing one can watch and Stop only
+MIN_CLIENT_ID = 16
+
+
+def _client(request) -> str | None:
+    c = request.headers.get("x-robobk-client")
+    return c[:128] if c else None
+
+
+def client_label(client: str | None) -> str:
+    """What the log and the page may show of a client: a digest, never the id itself (the
+    id is the client's credential)."""
+    if not client:
+        return "anonymous"
+    return "c-" + hashlib.sha256(client.encode("utf-8", "replace")).hexdigest()[:10]
+
+
+def _seat_refusal(client: str | None) -> str | None:
+    if client is None or len(client) < MIN_CLIENT_ID:
+        return (f"view only: expected an X-Robobk-Client id of at least {MIN_CLIENT_ID} "
+                f"characters (a secret the client keeps; the page makes one), found "
+                f"{'none' if client is None else f'{len(client)} characters'} (any client "
+                "can Stop)")
+    return None
 
 
 async def _json_body(request: Request):
-    body = await request.body()
-    if len(body) > MAX_BODY:
-        return None, JSONResponse({"error": f"body too large: expected at most {MAX_BODY} bytes"},
-                                  413)
+    """The JSON object of the request, read at most ``MAX_BODY`` bytes far: a larger body
+    (announced, or sent in chunks) is answered 413 without being buffered."""
+    too_large = JSONResponse({"error": f"body too large: expected at most {MAX_BODY} bytes"}, 413,
+                             headers={"Connection": "close"})
+    announced = request.headers.get("content-length")
+    if announced is not None:
+        if not announced.isdigit():
+            return None, JSONResponse({"error": "expected a Content-Length of digits, found "
+                                                f"{announced[:20]!r}"}, 400)
+        if int(announced) > MAX_BODY:
+            return None, too_large
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > MAX_BODY:
+            return None, too_large
+        chunks.append(chunk)
+    body = b"".join(chunks)
     try:
         data = json.loads(body or b"{}")
     except (ValueError, RecursionError) as exc:
@@ -107,8 +145,9 @@ async def _json_body(request: Request):
     return data, None
 
 
-def create_app(session, guard: Guard | None = None) -> Starlette:
-    """The Starlette app serving ``session`` (a :class:`~robobk.panel.session.PanelSession`)."""
+def create_app(session, guard: Guard | None = None, gate=None) -> Starlette:
+    """The Starlette app serving ``session`` (a :class:`~robobk.panel.session.PanelSession`);
+    ``gate``: the server's :class:`~robobk.panel.gate.Gate` (bounds the websockets too)."""
     guard = guard or Guard()
     hub = Hub()
     cfg = session.config
@@ -128,7 +167,8 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
 
     def public_config():
         return {
-            "controls": [{"id": c.id, "name": c.name} for c in cfg.controls],
+            "controls": [{"id": c.id, "name": c.name, "caregiver": c.caregiver}
+                         for c in cfg.controls],
             "stop_control": cfg.stop_control,
             "single_switch": {"scan_s": cfg.single_switch.scan_s,
                               "long_press_s": cfg.single_switch.long_press_s},
@@ -142,34 +182,71 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
     async def login(request):
         return HTMLResponse(login_html)
 
+    def you(client):
+        return {"client": client_label(client),
+                "controlling": client is not None and seat.controls(client)}
+
     async def state(request):
         st = session.state()
-        st["you"] = {"client": _client(request), "controlling": seat.controls(_client(request))}
+        st["you"] = you(_client(request))
         return JSONResponse(st)
 
     async def config(request):
         return JSONResponse(public_config())
+
+    async def refuse(sig, client, reason, status):
+        """A click the panel refuses itself: a ``panel`` record, and the reason."""
+        await run_in_threadpool(session.note, "refused", signal=str(sig)[:40], source="user:web",
+                                client=client, reason=reason)
+        return JSONResponse({"outcome": "refused", "reason": reason}, status)
 
     async def events(request):
         data, err = await _json_body(request)
         if err is not None:
             return err
         sig = data.get("signal")
-        client = _client(request)
+        cid = _client(request)
+        client = client_label(cid)
         if not isinstance(sig, str) or sig not in cfg.signals:
             reason = (f"expected a panel command among {', '.join(sorted(cfg.signals))}, "
                       f"found {str(sig)[:40]!r}")
-            await run_in_threadpool(session.note, "refused", signal=str(sig)[:40],
-                                    source="user:web", client=client, reason=reason)
-            return JSONResponse({"outcome": "refused", "reason": reason}, 400)
-        seat.beat(client)
-        if sig != cfg.stop_signal and not seat.claim(client):
+            return await refuse(sig, client, reason, 400)
+        if sig in cfg.caregiver_signals and data.get("confirm") is not True:
+            reason = (f"{sig} is the caregiver's alone: expected a confirmed press "
+                      '("confirm": true), found none')
+            return await refuse(sig, client, reason, 428)
+        refusal = None if sig == cfg.stop_signal else _seat_refusal(cid)
+        if refusal is not None:
+            return await refuse(sig, client, refusal, 403)
+        if cid is not None and len(cid) >= MIN_CLIENT_ID:
+            seat.beat(cid)
+        if sig != cfg.stop_signal and not seat.claim(cid):
             reason = "view only: another client controls the arm (any client can Stop)"
-            await run_in_threadpool(session.note, "refused", signal=sig, source="user:web",
-                                    client=client, reason=reason)
-            return JSONResponse({"outcome": "refused", "reason": reason}, 403)
+            return await refuse(sig, client, reason, 403)
+        await run_in_threadpool(session.before_start, sig)
         rec = await run_in_threadpool(session.command, sig, "user:web", {"client": client})
         return JSONResponse(_answer(session, rec), 200 if rec.get("kind") == "fire" else 409)
+
+    async def meal(request):
+        """``{"action": "done"}``: Done eating (the seat's holder; see PanelSession.done_eating)."""
+        data, err = await _json_body(request)
+        if err is not None:
+            return err
+        cid = _client(request)
+        client = client_label(cid)
+        if data.get("action") != "done":
+            return JSONResponse({"error": f"action: expected done, found {data.get('action')!r}"},
+                                400)
+        refusal = _seat_refusal(cid) or (None if seat.claim(cid) else
+                                         "view only: another client controls the arm")
+        if refusal is not None:
+            return await refuse("done", client, refusal, 403)
+        rec = await run_in_threadpool(session.done_eating, "user:web", {"client": client})
+        if rec.get("event", {}).get("signal") == "done" and rec["kind"] == "reject":
+            return JSONResponse({"outcome": "rejected", "reason": "not offered",
+                                 "message": "Done eating is not offered now"}, 409)
+        ans = _answer(session, rec) if rec.get("marking") else {"outcome": "fired"}
+        return JSONResponse(ans, 200 if rec.get("kind") == "fire" else 409)
 
     async def settings_get(request):
         return JSONResponse({"values": current_settings(session.asm),
@@ -179,11 +256,12 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
         data, err = await _json_body(request)
         if err is not None:
             return err
-        client = _client(request)
-        seat.beat(client)
-        if not seat.claim(client):
-            return JSONResponse({"ok": False, "reason": "view only: another client controls the arm"},
-                                403)
+        cid = _client(request)
+        client = client_label(cid)
+        refusal = _seat_refusal(cid)
+        if refusal is not None or not seat.claim(cid):
+            return JSONResponse({"ok": False, "reason": refusal
+                                 or "view only: another client controls the arm"}, 403)
         def apply():               # in the loop thread: the meal is the loop's
             ok, out = apply_settings(session.asm, cfg, session.sup.place, data)
             session.sup.log.write("panel", session.sup.now(), what="settings", source="user:web",
@@ -203,18 +281,23 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
         data, err = await _json_body(request)
         if err is not None:
             return err
-        client = _client(request)
+        cid = _client(request)
         action = data.get("action", "claim")
-        if action == "release":
-            seat.release(client)
-            return JSONResponse({"controlling": False, "controller": seat.holder})
-        if action != "claim":
+        if action not in ("claim", "release"):
             return JSONResponse({"error": f"action: expected claim or release, found {action!r}"}, 400)
-        ok = seat.claim(client)
-        return JSONResponse({"controlling": ok, "controller": seat.holder}, 200 if ok else 409)
+        refusal = _seat_refusal(cid)
+        if refusal is not None:
+            return JSONResponse({"controlling": False, "reason": refusal}, 403)
+        if action == "release":          # only the holder's own id releases the seat
+            seat.release(cid)
+            return JSONResponse({"controlling": False, "controlled": seat.current() is not None})
+        ok = seat.claim(cid)
+        return JSONResponse({"controlling": ok, "controlled": True}, 200 if ok else 409)
 
     async def heartbeat(request):
-        seat.beat(_client(request))
+        cid = _client(request)
+        if _seat_refusal(cid) is None:
+            seat.beat(cid)
         return JSONResponse({"ok": True})
 
     async def net_drawing(request):
@@ -235,20 +318,37 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
             pass
 
     async def ws(websocket: WebSocket):
-        client = (websocket.query_params.get("client") or "page")[:64]
+        if gate is not None and not gate.websocket_ok():
+            await websocket.close(code=1013)     # try again later: HTTP (a Stop) keeps its room
+            return
+        if gate is not None:
+            gate.websockets += 1
+        try:
+            await _ws(websocket)
+        finally:
+            if gate is not None:
+                gate.websockets -= 1
+
+    async def _ws(websocket: WebSocket):
+        client = (websocket.query_params.get("client") or "")[:128] or None
+        if _seat_refusal(client) is not None:
+            client = None                         # a view-only socket: it beats for nobody
         await websocket.accept()
-        seat.beat(client)
+        if client is not None:
+            seat.beat(client)
         if websocket.query_params.get("beat") == "1":
+            if client is None:
+                return await websocket.close(code=1008)
             return await beats(websocket, client)
         q: asyncio.Queue = asyncio.Queue(maxsize=4)
         hub.queues.add(q)
 
         def tagged(st):
-            return {"type": "state", **st,
-                    "you": {"client": client, "controlling": seat.controls(client)}}
+            return {"type": "state", **st, "you": you(client)}
 
         async def sender():
-            await websocket.send_json({"type": "hello", "client": client, **public_config()})
+            await websocket.send_json({"type": "hello", "client": client_label(client),
+                                       **public_config()})
             await websocket.send_json(tagged(session.state()))
             while True:
                 st = await q.get()
@@ -258,6 +358,8 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
         try:
             while True:
                 msg = await websocket.receive_json()
+                if client is None:
+                    continue
                 seat.beat(client)
                 kind = msg.get("type") if isinstance(msg, dict) else None
                 if kind == "claim":
@@ -282,9 +384,12 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
     @contextlib.asynccontextmanager
     async def lifespan(app):
         hub.loop = asyncio.get_running_loop()
-        task = hub.loop.create_task(ears())
+        tasks = [hub.loop.create_task(ears())]
+        if gate is not None:
+            tasks.append(hub.loop.create_task(gate.sweeper()))
         yield
-        task.cancel()
+        for task in tasks:
+            task.cancel()
         hub.loop = None
 
     routes = [
@@ -294,6 +399,7 @@ def create_app(session, guard: Guard | None = None) -> Starlette:
         Route("/api/settings", settings_get, methods=["GET"]),
         Route("/api/settings", settings_put, methods=["PUT"]),
         Route("/api/control", control, methods=["POST"]),
+        Route("/api/meal", meal, methods=["POST"]),
         Route("/api/heartbeat", heartbeat, methods=["POST"]),
         Route("/api/net.svg", net_drawing), Route("/api/camera.jpg", camera),
         WebSocketRoute("/ws", ws),

@@ -34,7 +34,7 @@ from ..errors import DataFileError
 from ..config.schema import load_data_yaml, load_dataclass
 from ..feeding.mouth import MouthOpen
 
-__all__ = ["Control", "Heartbeat", "SingleSwitch", "MouthOpen", "PanelSettings", "PanelConfig",
+__all__ = ["Control", "Connections", "Heartbeat", "SingleSwitch", "MouthOpen", "PanelSettings", "PanelConfig",
            "PANEL_FILE", "load_panel_config", "DETECTOR_SIGNALS", "HEARTBEAT_MAX_S",
            "LONG_PRESS_MAX_S", "EYE_DISTANCE_MM", "MAX_BITES"]
 
@@ -66,6 +66,11 @@ class Control:
     id: str
     name: str
     offers: dict[str, str] = field(default_factory=dict)
+    #: only the caregiver's deliberate, confirmed press posts it: never the person's switch
+    #: (the scan skips it, a long press never reaches it) and never a bare API call (the
+    #: request must carry ``"confirm": true``).  Every control that leaves the latched
+    #: emergency stop must be one.
+    caregiver: bool = False
 
     def signal_in(self, place: str) -> str | None:
         """The signal this control posts in ``place`` (``None``: not offered there)."""
@@ -121,6 +126,26 @@ class PanelSettings:
 
 
 @dataclass(frozen=True)
+class Connections:
+    """The web server's bound on open connections (:mod:`robobk.panel.gate`)."""
+
+    #: at most this many open at once (and never more than the descriptor limit less
+    #: ``reserve_fds``); over it, the oldest HTTP connection is closed for the new one
+    max_open: Annotated[int, Field(ge=16, le=4096)] = 256
+    #: descriptors kept for the server's own files (the log, the camera, the plant's link)
+    reserve_fds: Annotated[int, Field(ge=16, le=1024)] = 64
+    #: an HTTP connection must complete a request this soon after opening or its last answer
+    slow_client_s: Annotated[float, Field(ge=1.0, le=60.0)] = 10.0
+
+    def __post_init__(self):
+        if not (16 <= self.max_open <= 4096 and 16 <= self.reserve_fds <= 1024
+                and 1.0 <= self.slow_client_s <= 60.0):
+            raise ValueError(f"max_open must be within 16..4096, reserve_fds 16..1024 and "
+                             f"slow_client_s 1..60 s, found {self.max_open}, {self.reserve_fds}, "
+                             f"{self.slow_client_s}")
+
+
+@dataclass(frozen=True)
 class PanelConfig:
     controls: tuple[Control, ...] = ()
     stop_control: str = "stop"
@@ -128,6 +153,10 @@ class PanelConfig:
     single_switch: SingleSwitch = field(default_factory=SingleSwitch)
     mouth_open: MouthOpen = field(default_factory=MouthOpen)
     settings: PanelSettings = field(default_factory=PanelSettings)
+    connections: Connections = field(default_factory=Connections)
+    #: "Done eating": place -> the signals posted in turn there (the meal ends, the arm
+    #: moves away and parks); the button is offered only in these places
+    done_eating: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def control(self, cid: str) -> Control:
         for c in self.controls:
@@ -139,6 +168,11 @@ class PanelConfig:
     def signals(self) -> set[str]:
         """Every signal a control may post (the only ones the API accepts)."""
         return set().union(*(c.signals for c in self.controls)) if self.controls else set()
+
+    @property
+    def caregiver_signals(self) -> set[str]:
+        """The signals only a confirmed caregiver's press posts (``caregiver: true``)."""
+        return set().union(*(c.signals for c in self.controls if c.caregiver)) or set()
 
     @property
     def stop_signal(self) -> str:
@@ -232,6 +266,30 @@ def _check_safety(doc, cfg, net, supervisor, limits) -> None:
         raise DataFileError(doc.file, _where(doc, ("controls", si, "offers")),
                             f'"*": {em} (Stop wherever the net enables it)',
                             "offers in " + ", ".join(sorted(stop.offers)) + " only")
+    # the latched stop: where the emergency signal leads; only a caregiver leaves it
+    latched = {p for t in net.transitions_labelled(em) for p, _ in t.outputs}
+    places, labels = set(net.place_names), {t.signal for t in net.transitions}
+    for place, sigs in cfg.done_eating.items():
+        for sig in sigs:
+            if place not in places or sig not in labels or sig in DETECTOR_SIGNALS:
+                raise DataFileError(doc.file, _where(doc, ("done_eating", place)),
+                                    f"places and signals of net {net.name!r}, none a "
+                                    "detector's", f"{place!r}: {list(sigs)}")
+        if place in latched:
+            raise DataFileError(doc.file, _where(doc, ("done_eating", place)),
+                                "no place of the latched stop (only a caregiver leaves it)",
+                                repr(place))
+    for i, c in enumerate(cfg.controls):
+        if c.id == cfg.stop_control or c.caregiver:
+            continue
+        for place in sorted(latched):
+            if c.signal_in(place) is not None:
+                key = place if place in c.offers else "*"
+                raise DataFileError(doc.file, _where(doc, ("controls", i, "offers", key)),
+                                    f"caregiver: true on a control offered in {place} (the "
+                                    "latched emergency stop: only a caregiver's confirmed press "
+                                    "releases it, never the person's switch)",
+                                    f"control {c.id!r} without it")
     hb = cfg.heartbeat
     missing = [p for p in limits.level_places if p not in hb.places]
     if missing:

@@ -47,6 +47,8 @@ class ControlSeat:
         self._clock = clock
         self._lock = threading.Lock()
         self.holder: str | None = None
+        #: the holder let the seat go (nobody watches now); a claim clears it
+        self.released = False
         self._seen: dict[str, float] = {}
         self._heard: float | None = None
 
@@ -84,6 +86,7 @@ class ControlSeat:
             h = self.holder
             if h is None or h == client or self._silent(h, now) > self.takeover_s:
                 self.holder = client
+                self.released = False
                 return True
             return False
 
@@ -100,6 +103,7 @@ class ControlSeat:
         with self._lock:
             if self.holder == client:
                 self.holder = None
+                self.released = True
 
     def controls(self, client: str) -> bool:
         return self.holder == client
@@ -109,7 +113,8 @@ class HeartbeatWatch:
     """Pause when the seat's holder is silent while the spoon is near the face.
 
     While the supervisor's marked place is one of ``heartbeat.places`` and the holder of
-    ``seat`` has been silent longer than ``heartbeat.timeout_s``, post ``heartbeat.signal``
+    ``seat`` has been silent longer than ``heartbeat.timeout_s`` (or let the seat go:
+    nobody watches then), post ``heartbeat.signal``
     (source ``panel:heartbeat``), once per visit of the place.  ``heartbeat`` is the
     panel configuration's :class:`~robobk.panel.config.Heartbeat`.  Call it with the
     supervisor after every step, from the thread that steps it.
@@ -128,7 +133,13 @@ class HeartbeatWatch:
             self._posted_in = None
             return False
         holder = self.seat.holder
-        if self._posted_in == place or holder is None:
+        if self._posted_in == place:
+            return False
+        if holder is None:        # a seat let go near the face: nobody watches the arm
+            if self.seat.released and sup.enabled_for(hb.signal):
+                self._posted_in = place
+                sup.post(hb.signal, source="panel:heartbeat", data={"released": True})
+                return True
             return False
         silent = self.seat.silent_for(holder)
         if silent > hb.timeout_s and sup.enabled_for(hb.signal):

@@ -89,6 +89,7 @@ class PanelSession:
         self.summary: dict | None = None
         self._calls: list = []            # (fn, done event, result box) for the loop thread
         self._bite_place, self._bite_signal = self._find_bite_place()
+        self._home_place = next((p for p, a in self.sup.bindings.items() if a == "park"), None)
         self.sup.add_listener(self._on_record)
         self._publish(force=True)
 
@@ -177,6 +178,36 @@ class PanelSession:
             return self._results.get(ev.seq) or {"kind": "timeout", "event": {"signal": signal,
                                                                               "source": source}}
 
+    def done_eating(self, source: str = "user:web", data=None) -> dict:
+        """End the meal ("Done eating"): no more bites; post the panel's ``done_eating``
+        signals for the current place in turn (the arm moves away and parks).  The last
+        record, or ``{"kind": "reject", "reason": "not offered"}`` where it is not offered."""
+        table = self.config.done_eating
+        place = self.sup.place
+        if place not in table:
+            return {"kind": "reject", "reason": "not offered", "event": {"signal": "done"}}
+
+        def end():
+            self.asm.meal.ended = True
+            self._publish(force=True)
+        self.in_loop(end)
+        rec = {"kind": "fire", "event": {"signal": "done", "source": source}, "marking": None}
+        for sig in table[place]:
+            rec = self.command(sig, source, {**(data or {}), "done": True})
+            if rec.get("kind") != "fire":
+                break
+        return rec
+
+    def before_start(self, signal: str) -> bool:
+        """A finished meal begins again when the person starts one (bites from zero);
+        True when it did.  Call it before posting ``signal``."""
+        start = self.sup.config.event_signals.get("start_requested", "u1")
+        meal = self.asm.meal
+        if signal != start or self.sup.place != self._home_place or not meal.finished:
+            return False
+        self.in_loop(meal.new_meal)
+        return True
+
     def in_loop(self, fn: Callable[[], object], timeout: float = 5.0):
         """Run ``fn()`` in the loop thread between two steps and return its result.
 
@@ -215,6 +246,7 @@ class PanelSession:
             self._last_fire_wall = time.time()
             if (self._bite_place is not None and ev.get("signal") == self._bite_signal
                     and rec.get("transition") in self._bite_transitions
+                    and not (ev.get("data") or {}).get("done")      # "done eating": no bite
                     and str(ev.get("source", "")).startswith(("user:", "plant:"))):
                 meal = self.asm.meal      # the person said so: the bite is taken
                 meal.bites_delivered += 1
@@ -316,8 +348,10 @@ class PanelSession:
             "drives_enabled": bool(js.drives_enabled),
             "halted": sup.halted,
             "refusal": self._last_refusal,
-            "controller": self.seat.current(),
+            "controlled": self.seat.current() is not None,   # never who: the id is a secret
             "mouth_open_mode": self.asm.mouth_open,
+            "meal_finished": meal.finished,
+            "done_eating": place in self.config.done_eating and not meal.ended,
             "fired_wall": self._last_fire_wall,
             "error": self._error,
         }

@@ -2,8 +2,10 @@
 (function () {
   "use strict";
   const $ = (id) => document.getElementById(id);
-  const client = (window.crypto && crypto.randomUUID) ? crypto.randomUUID()
-    : String(Math.random()).slice(2);
+  // this screen's id: 128 random bits, a secret it sends only to the server (its credential
+  // for the control seat and the heartbeat; the server shows nobody else any client's id)
+  const client = Array.from(crypto.getRandomValues(new Uint8Array(16)),
+    (b) => b.toString(16).padStart(2, "0")).join("");
   const perf = { firstState: null, latencies: [] };
   window.robobkPanel = { client, perf, state: null, config: null };
   let config = null, state = null, ws = null, beat = null, worker = null, lastClaim = -1e9;
@@ -22,11 +24,13 @@
     if (text) { el.textContent = text; el.hidden = false; } else { el.textContent = ""; el.hidden = true; }
   }
 
-  function press(id) {
+  function press(id, confirmed) {
     if (!state || !config) return;
     const sig = state.controls[id];
     if (!sig) return;
-    post("/api/events", { signal: sig, control: id }).then((r) => {
+    const body = { signal: sig, control: id };
+    if (confirmed) body.confirm = true;
+    post("/api/events", body).then((r) => {
       if (r.body.outcome === "refused") showRefusal(r.body.reason);
       else if (r.body.outcome === "rejected") showRefusal(r.body.message);
     }).catch(() => showRefusal("The robot did not answer: check the connection."));
@@ -42,9 +46,28 @@
       b.type = "button"; b.textContent = c.name; b.dataset.control = c.id; b.disabled = true;
       if (c.id === cfg.stop_control) { b.className = "stop"; slot.appendChild(b); }
       else box.appendChild(b);
-      b.addEventListener("click", () => press(c.id));
+      if (c.caregiver) {      // the caregiver's alone: a dialog asks first, the switch never
+        b.classList.add("caregiver");
+        b.addEventListener("click", () => askConfirm(c.id));
+      } else b.addEventListener("click", () => press(c.id));
       buttons[c.id] = b;
     }
+  }
+
+  // the caregiver's confirmation: only a pointer's click or Enter on "Release the stop"
+  // confirms (a Space press, what a person's switch sends, does not)
+  let asking = null;
+  function askConfirm(id) {
+    asking = id;
+    const d = $("confirm");
+    if (!d.open) d.showModal();
+    $("confirm-no").focus();
+  }
+  function answerConfirm(yes) {
+    const id = asking;
+    asking = null;
+    $("confirm").close();
+    if (yes && id) press(id, true);
   }
 
   function highlight(place) {
@@ -69,7 +92,7 @@
     $("bites-of").textContent = String(st.bites_requested);
     showRefusal(st.refusal ? st.refusal.message : "");
     const mine = st.you ? st.you.controlling : false;
-    const held = st.controller !== null && st.controller !== undefined;
+    const held = Boolean(st.controlled);
     $("seat").textContent = mine ? "This screen controls the arm."
       : held ? "View only: another screen controls the arm. You can still Stop."
         : "Nobody controls the arm yet.";
@@ -137,7 +160,10 @@
   // ---- single-switch mode: automatic scanning over the enabled controls
   const scan = {
     on: false, index: -1, timer: null, downAt: null, longTimer: null, chosen: null,
-    enabled() { return Object.values(buttons).filter((b) => !b.disabled); },
+    // the person's switch never reaches a caregiver's control (releasing a stop)
+    enabled() {
+      return Object.values(buttons).filter((b) => !b.disabled && !b.classList.contains("caregiver"));
+    },
     show() {
       for (const b of Object.values(buttons)) b.classList.remove("scan");
       const list = this.enabled();
@@ -159,28 +185,38 @@
   };
   window.robobkPanel.scan = scan;
 
+  // The switch (Space).  A long press is Stop whatever the mode; with scanning on, a short
+  // press chooses the highlighted control; with it off, a short press is the browser's own.
+  const hold = { downAt: null, timer: null, fired: false };
   function onKey(e) {
-    if (!scan.on || (e.key !== " " && e.code !== "Space")) return;
-    e.preventDefault();
+    if (e.key !== " " && e.code !== "Space") return;
     if (e.type === "keydown") {
-      if (e.repeat || scan.downAt !== null) return;
-      scan.downAt = performance.now();
-      // the highlight holds while the switch is down: the release chooses what was
-      // highlighted when the person pressed, even if the scan was due to move on
-      clearInterval(scan.timer);
-      const list = scan.enabled();
-      scan.chosen = list.length ? list[scan.index % list.length].dataset.control : null;
-      scan.longTimer = setTimeout(() => {
-        scan.longTimer = null;
+      if (scan.on) e.preventDefault();
+      if (e.repeat || hold.downAt !== null) return;
+      hold.downAt = performance.now(); hold.fired = false;
+      hold.timer = setTimeout(() => {
+        hold.timer = null; hold.fired = true;
+        // the release of the switch must not click what has the focus
+        if (document.activeElement && document.activeElement.blur) document.activeElement.blur();
         press(config.stop_control);
       }, config.single_switch.long_press_s * 1000);
+      if (scan.on) {
+        // the highlight holds while the switch is down: the release chooses what was
+        // highlighted when the person pressed, even if the scan was due to move on
+        clearInterval(scan.timer);
+        const list = scan.enabled();
+        scan.chosen = list.length ? list[scan.index % list.length].dataset.control : null;
+      }
     } else {
-      if (scan.downAt === null) return;
-      const wasLong = scan.longTimer === null;
-      clearTimeout(scan.longTimer); scan.longTimer = null; scan.downAt = null;
-      if (!wasLong && scan.chosen) press(scan.chosen);
-      scan.chosen = null;
-      scan.start();                 // the scan begins again from the first control
+      if (hold.downAt === null) return;
+      const wasLong = hold.fired;
+      clearTimeout(hold.timer); hold.timer = null; hold.downAt = null;
+      if (wasLong || scan.on) e.preventDefault();
+      if (scan.on) {
+        if (!wasLong && scan.chosen) press(scan.chosen);
+        scan.chosen = null;
+        scan.start();               // the scan begins again from the first control
+      }
     }
   }
 
@@ -229,6 +265,12 @@
         if (r.body.ok) loadSettings();
       });
     });
+    $("confirm-yes").addEventListener("click", (e) => { if (e.detail > 0) answerConfirm(true); });
+    $("confirm-yes").addEventListener("keydown", (e) => {
+      if (e.key === "Enter") { e.preventDefault(); answerConfirm(true); }
+    });
+    $("confirm-no").addEventListener("click", () => answerConfirm(false));
+    $("confirm").addEventListener("cancel", () => { asking = null; });
     document.addEventListener("keydown", onKey, true);
     document.addEventListener("keyup", onKey, true);
     loadSettings();

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import secrets
 import signal
 import subprocess
 import sys
@@ -32,9 +33,20 @@ class Served:
 
     def __init__(self, proc, url, token, log, lines):
         self.proc, self.url, self.token, self.log, self.lines = proc, url, token, log, lines
+        self.secret = secrets.token_hex(12)
+
+    def client_id(self, client="test"):
+        """The secret id a client named ``client`` sends (at least 16 characters)."""
+        return f"{client}-{self.secret}"
+
+    def label(self, client="test"):
+        """What the log shows of that client (robobk.panel.app.client_label)."""
+        from robobk.panel.app import client_label
+
+        return client_label(self.client_id(client))
 
     def headers(self, client="test"):
-        h = {"Content-Type": "application/json", "X-Robobk-Client": client}
+        h = {"Content-Type": "application/json", "X-Robobk-Client": self.client_id(client)}
         if self.token:
             h["Authorization"] = f"Bearer {self.token}"
         return h
@@ -84,14 +96,19 @@ def shipped_heartbeat_s() -> float:
     return load_panel_config().heartbeat.timeout_s
 
 
-def serve(tmp_path, *extra, time_scale=8.0, bites=2):
+def serve(tmp_path, *extra, time_scale=8.0, bites=2, nofile=None):
+    """``robobk serve`` on the ideal plant; ``nofile``: its open-file limit (RLIMIT_NOFILE)."""
     out = tmp_path / "serve"
     cmd = [sys.executable, "-m", "robobk.cli", "serve", "--sim", "--plant", "ideal",
            "--http-port", "0", "--time-scale", str(time_scale), "--bites", str(bites),
            "--out", str(out), *extra]
     env = dict(os.environ, PYTHONUNBUFFERED="1")
+    def limit():
+        import resource
+        resource.setrlimit(resource.RLIMIT_NOFILE, (nofile, nofile))
+
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, env=env)
+                            text=True, env=env, preexec_fn=limit if nofile else None)
     lines: list[str] = []
     ready = threading.Event()
 

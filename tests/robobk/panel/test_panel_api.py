@@ -39,7 +39,7 @@ def test_state_and_events_answer_with_the_net(server):
     assert user_events(recs) == [("u6", "reject"), ("u1", "fire"), ("u8", "fire")]
     # the clicks the panel refused itself are in the log too, as panel records
     refused = [(r["signal"], r["client"]) for r in recs if r["kind"] == "panel"]
-    assert refused == [("u2", "test"), ("u10", "other-screen")]
+    assert refused == [("u2", server.label("test")), ("u10", server.label("other-screen"))]
 
 
 def test_requests_from_elsewhere_are_refused(server):
@@ -160,3 +160,26 @@ def test_a_busy_port_exits_2():
                             "--http-port", str(port)], cwd=ROOT, capture_output=True, text=True,
                            timeout=120)
     assert r.returncode == 2 and "expected a free address" in r.stderr, r.stderr
+
+
+def test_more_idle_sockets_than_the_file_limit_still_let_a_stop_through(tmp_path):
+    """300 sockets that send nothing, against a server allowed 256 open files: the gate
+    closes the oldest for each new one, and a Stop posted after them is answered."""
+    s = serve(tmp_path, time_scale=2.0, nofile=256)
+    idle = []
+    try:
+        assert s.post("/api/events", {"signal": "u1"}).status_code == 200
+        host, port = s.url.rsplit("/", 1)[-1].split(":")
+        for _ in range(300):
+            try:
+                idle.append(socket.create_connection((host, int(port)), timeout=0.5))
+            except OSError:
+                pass
+        assert len(idle) >= 250
+        r = httpx.post(s.url + "/api/events", json={"signal": "u8"}, headers=s.headers("carer"),
+                       timeout=2.0)
+        assert r.status_code == 200 and r.json()["place"] == "X8"
+    finally:
+        for k in idle:
+            k.close()
+        s.stop()

@@ -58,6 +58,11 @@ PANEL_CASES = {
                                  ["single_switch.long_press_s", "at most 3", "1000000000.0"]),
     "eye spacing beyond people's": ("eye_distance_mm: [45.0, 80.0]", "eye_distance_mm: [1, 199]",
                                     ["settings.eye_distance_mm", "within 40..80 mm", "[1, 199]"]),
+    "the switch may release the stop": ("offers: {X8: u9}, caregiver: true}", "offers: {X8: u9}}",
+                                        ["controls.4.offers.X8", "caregiver: true", "'release'"]),
+    "a control offered everywhere may release the stop": (
+        "offers: {X6: u6, X10: u7}", 'offers: {"*": u6}',
+        ["controls.3.offers.*", "caregiver: true", "'next'"]),
     "a misspelt signal": ("X1: u10, X2: u10", "X1: u01, X2: u10",
                           ["controls.1.offers.X1", "a signal of net 'feeding'", "'u01'"]),
 }

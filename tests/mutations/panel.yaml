@@ -1,0 +1,73 @@
+# Mutations of the web panel's safety and hostile-client checks (robobk/panel): each must
+# fail the named, fast test.
+mutations:
+  - id: panel-switch-releases-stop
+    mechanism: a control offered in the latched stop (X8) must be the caregiver's (never the person's switch)
+    file: robobk/panel/config.py
+    find: |
+      if c.id == cfg.stop_control or c.caregiver:
+    replace: |
+      if True:
+    kills:
+      - "tests/robobk/panel/test_panel_units.py::test_a_panel_file_that_weakens_safety_is_refused_before_anything_runs[the switch may release the stop]"
+  - id: panel-release-needs-confirmation
+    mechanism: the API posts a caregiver's signal (u9, leaving the latched stop) only with a confirmation (confirm true)
+    file: robobk/panel/app.py
+    find: |
+      if sig in cfg.caregiver_signals and data.get("confirm") is not True:
+    replace: |
+      if False:
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_the_caregivers_release_needs_a_confirmation
+  - id: panel-state-hides-the-controller
+    mechanism: the published state says whether the seat is held, never the holder's id (its credential)
+    file: robobk/panel/session.py
+    find: '"controlled": self.seat.current() is not None,'
+    replace: '"controlled": self.seat.current(),'
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_no_client_sees_another_clients_id_nor_acts_with_a_guessable_one
+  - id: panel-guessable-id-holds-no-seat
+    mechanism: a client id shorter than 16 characters ("api", none) can Stop but never command or beat
+    file: robobk/panel/app.py
+    find: |
+      if client is None or len(client) < MIN_CLIENT_ID:
+    replace: |
+      if client is None:
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_no_client_sees_another_clients_id_nor_acts_with_a_guessable_one
+  - id: panel-released-seat-pauses
+    mechanism: a control seat let go while the spoon is near the face pauses the arm (nobody watches)
+    file: robobk/panel/control.py
+    find: |
+      if self.seat.released and sup.enabled_for(hb.signal):
+    replace: |
+      if False:
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_a_seat_let_go_near_the_face_pauses_the_arm
+  - id: panel-body-limit-while-reading
+    mechanism: a request body is refused (413) as soon as it passes 16 KB, before it is buffered
+    file: robobk/panel/app.py
+    find: |
+      if size > MAX_BODY:
+    replace: |
+      if False:
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_an_oversized_body_is_refused_while_it_is_read
+  - id: panel-gate-keeps-the-newest
+    mechanism: over the connection bound the oldest HTTP connection is closed, never the newest (a Stop)
+    file: robobk/panel/gate.py
+    find: |
+      if t is not transport and self._is_http(t, p)), None)
+    replace: |
+      if self._is_http(t, p) and False), None)
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_the_gate_keeps_the_newest_connection_and_closes_slow_ones
+  - id: panel-gate-closes-slow-clients
+    mechanism: an HTTP connection that completes no request within slow_client_s is closed
+    file: robobk/panel/gate.py
+    find: |
+      if self._is_http(t, p) and now - stamp > self.limits.slow_client_s:
+    replace: |
+      if False:
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_the_gate_keeps_the_newest_connection_and_closes_slow_ones
