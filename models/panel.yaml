@@ -40,3 +40,23 @@ connections:                   # so that a Stop always gets through (robobk/pane
   max_open: 256                # open connections at most (and below the file limit less reserve_fds)
   reserve_fds: 64              # file descriptors kept for the server's own files
   slow_client_s: 10.0          # an HTTP connection must complete a request this soon
+# What the page says in each place, in the words of a meal (the place code is shown small).
+# say: what is happening; next: what to do; mouth_open / finished / moving: instead of say
+# in a mouth-open meal, once the meal is over, while the arm still moves.
+screens:
+  X0: {say: "Ready for the meal", next: "Press Start meal to begin.",
+       finished: "The meal is over", moving: "Moving the arm home"}
+  X1: {say: "Looking at the bowl for food", next: "Press Pause to hold the arm, Stop to stop it."}
+  X2: {say: "Moving to the bowl", next: "Press Pause to hold the arm, Stop to stop it."}
+  X3: {say: "Scooping food", next: "Press Pause to hold the arm, Stop to stop it."}
+  X4: {say: "Looking for your face", next: "Look towards the camera.",
+       mouth_open: "Waiting for you to open your mouth"}
+  X5: {say: "Bringing the spoon to your mouth", next: "Keep still; press Stop at any time."}
+  X6: {say: "Take the bite", next: "Press Next bite when you have it, or Done eating."}
+  X7: {say: "Moving away from your mouth", next: "The next bite follows by itself."}
+  X8: {say: "Stopped — a caregiver must release the stop",
+       next: "Caregiver: check the person and the arm, then press Release stop."}
+  X9: {say: "Paused: the arm holds still",
+       next: "Press Resume to send the arm home (then Start meal), or Stop."}
+  X10: {say: "Nothing to do: no food in the bowl, or nobody in view",
+        next: "Refill the bowl or come back into view, then press Next bite."}

@@ -34,7 +34,7 @@ from ..errors import DataFileError
 from ..config.schema import load_data_yaml, load_dataclass
 from ..feeding.mouth import MouthOpen
 
-__all__ = ["Control", "Connections", "Heartbeat", "SingleSwitch", "MouthOpen", "PanelSettings", "PanelConfig",
+__all__ = ["Control", "Connections", "Screen", "Heartbeat", "SingleSwitch", "MouthOpen", "PanelSettings", "PanelConfig",
            "PANEL_FILE", "load_panel_config", "DETECTOR_SIGNALS", "HEARTBEAT_MAX_S",
            "LONG_PRESS_MAX_S", "EYE_DISTANCE_MM", "MAX_BITES"]
 
@@ -146,6 +146,17 @@ class Connections:
 
 
 @dataclass(frozen=True)
+class Screen:
+    """What the page says in one place of the net, in the words of a meal."""
+
+    say: str                              # what is happening ("Scooping food")
+    next: str = ""                        # what to do next ("Press Stop at any time")
+    mouth_open: str | None = None         # instead of ``say`` in a mouth-open meal
+    finished: str | None = None           # instead of ``say`` once the meal is over
+    moving: str | None = None             # instead of ``say`` while the arm still moves
+
+
+@dataclass(frozen=True)
 class PanelConfig:
     controls: tuple[Control, ...] = ()
     stop_control: str = "stop"
@@ -157,6 +168,8 @@ class PanelConfig:
     #: "Done eating": place -> the signals posted in turn there (the meal ends, the arm
     #: moves away and parks); the button is offered only in these places
     done_eating: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    #: place -> what the page says there (a place without one shows its net description)
+    screens: dict[str, Screen] = field(default_factory=dict)
 
     def control(self, cid: str) -> Control:
         for c in self.controls:
@@ -223,6 +236,10 @@ def load_panel_config(path=None, net=None, supervisor=None, limits=None) -> Pane
                 if sig not in labels:
                     raise DataFileError(doc.file, _where(doc, ("controls", i, "offers", place)),
                                         f"a signal of net {net.name!r}", repr(sig))
+        for place in cfg.screens:
+            if place not in places:
+                raise DataFileError(doc.file, _where(doc, ("screens", place)),
+                                    f"a place of net {net.name!r}", repr(place))
         for j, place in enumerate(cfg.heartbeat.places):
             if place not in places:
                 raise DataFileError(doc.file, _where(doc, ("heartbeat", "places", j)),

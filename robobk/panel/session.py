@@ -255,7 +255,7 @@ class PanelSession:
             self._last_refusal = {"signal": ev.get("signal"), "source": ev.get("source"),
                                   "reason": rec.get("reason"), "place": self.sup.place,
                                   "message": self.refusal_message(rec)}
-        elif kind == "fire" and str(ev.get("source", "")).startswith("user:"):
+        elif kind == "fire":          # the place changed: what was refused may be offered now
             self._last_refusal = None
         seq = ev.get("seq")
         if seq is not None:
@@ -269,18 +269,35 @@ class PanelSession:
         self._publish(force=True)
 
     def refusal_message(self, rec: dict) -> str:
+        """Why a command was refused, in words ("Pause is not possible now: Take the bite")."""
         ev = rec.get("event") or {}
         sig, place = ev.get("signal"), self.sup.place
-        words = place_words(self.net, place)
+        name = next((c.name for c in self.config.controls if c.signal_in(place) == sig),
+                    None) or next((c.name for c in self.config.controls if sig in c.signals),
+                                  str(sig))
         reason = rec.get("reason")
+        now = self.screen(place)["say"]
         if reason == "not enabled":
-            return (f"{sig} refused: the net does not enable it in {place}"
-                    + (f" ({words})" if words else ""))
+            return f"{name} is not possible now: {now}."
         if reason == "halted":
-            return f"{sig} refused: the supervisor halted after a forced stop"
-        if reason == "ambiguous":
-            return f"{sig} refused: it enables several transitions ({', '.join(rec.get('candidates', []))})"
-        return f"{sig} refused: {reason}"
+            return f"{name} is not possible: the robot stopped itself after a fault; restart it."
+        return f"{name} was not done: {reason}."
+
+    def screen(self, place: str | None = None) -> dict:
+        """What the page says now: ``{"say", "next"}`` (:class:`~robobk.panel.config.Screen`)."""
+        place = self.sup.place if place is None else place
+        sc = self.config.screens.get(place)
+        if sc is None:
+            return {"say": place_words(self.net, place) or place, "next": ""}
+        meal = self.asm.meal
+        say = sc.say
+        if sc.mouth_open and self.asm.mouth_open:
+            say = sc.mouth_open
+        if sc.finished and meal.finished and meal.bites_delivered + int(meal.ended) > 0:
+            say = f"{sc.finished}: {meal.bites_delivered} of {meal.bites} bites"
+        if sc.moving and self.asm.plant.joint_state().moving:
+            say = sc.moving
+        return {"say": say, "next": sc.next}
 
     def _find_bite_place(self):
         """The place bound to ``hold_for_bite`` and the signal that leaves it (the bite taken)."""
@@ -337,6 +354,7 @@ class PanelSession:
         return {
             "place": place,
             "place_words": place_words(self.net, place),
+            "screen": self.screen(place),
             "marking": {k: v for k, v in sup.marking_dict().items() if v},
             "bites_delivered": meal.bites_delivered,
             "bites_requested": meal.bites,
@@ -388,6 +406,9 @@ class PanelSession:
         v = getattr(getattr(self.asm.meal, "perception", None), "vision", None)
         if v is None or getattr(self.asm, "camera", None) is not None:
             return frame, None
+        seen = getattr(v, "_last_frame", None)      # the frame vision last looked at
+        if frame is None or seen is None or getattr(seen, "time", None) != frame.time:
+            return frame, []          # not this frame's: draw none (never a stale face box)
         return frame, list(v.last_faces)
 
     def _grab_frame(self) -> None:

@@ -19,9 +19,16 @@
     }).then((r) => r.json().then((j) => ({ status: r.status, body: j })));
   }
 
+  // the net's refusal: shown while it is still true (the server clears it once the place moves on)
   function showRefusal(text) {
     const el = $("refusal");
     if (text) { el.textContent = text; el.hidden = false; } else { el.textContent = ""; el.hidden = true; }
+  }
+
+  // this page's own messages: they stay until dismissed or replaced by the next one
+  function showMessage(text) {
+    $("message-text").textContent = text || "";
+    $("message").hidden = !text;
   }
 
   function press(id, confirmed) {
@@ -31,9 +38,15 @@
     const body = { signal: sig, control: id };
     if (confirmed) body.confirm = true;
     post("/api/events", body).then((r) => {
-      if (r.body.outcome === "refused") showRefusal(r.body.reason);
-      else if (r.body.outcome === "rejected") showRefusal(r.body.message);
-    }).catch(() => showRefusal("The robot did not answer: check the connection."));
+      if (r.body.outcome === "refused") showMessage(r.body.reason);
+    }).catch(() => showMessage("The robot did not answer: check the connection."));
+  }
+
+  function doneEating() {
+    post("/api/meal", { action: "done" }).then((r) => {
+      if (r.status === 403) showMessage(r.body.reason);
+      else if (r.status !== 200) showMessage(r.body.message || "Done eating is not possible now.");
+    }).catch(() => showMessage("The robot did not answer: check the connection."));
   }
 
   function build(cfg) {
@@ -52,6 +65,13 @@
       } else b.addEventListener("click", () => press(c.id));
       buttons[c.id] = b;
     }
+    const d = document.createElement("button");      // ends the meal: the arm moves away, parks
+    d.type = "button"; d.textContent = "Done eating"; d.dataset.control = "done"; d.disabled = true;
+    d.className = "secondary";
+    d.addEventListener("click", doneEating);
+    box.appendChild(d);
+    buttons.done = d;
+    if (scan.on) scan.start();          // turned on (kept from the last visit) before the hello
   }
 
   // the caregiver's confirmation: only a pointer's click or Enter on "Release the stop"
@@ -83,11 +103,12 @@
     const first = state === null;
     const fired = state ? state.fired_wall : null;
     state = st; window.robobkPanel.state = st;
-    const words = st.place_words ? " " + st.place_words : "";
-    let extra = "";
-    if (st.error) extra = " — the control loop stopped: " + st.error;
-    else if (st.halted) extra = " — halted";
-    $("status").textContent = st.place + words + extra;
+    let say = st.screen ? st.screen.say : st.place_words;
+    if (st.error) say = "The robot's control stopped: " + st.error + ". It is stopped; restart it.";
+    else if (st.halted) say = "The robot stopped itself after a fault; restart it.";
+    $("place-code").textContent = st.place;
+    $("say").textContent = say;
+    $("next").textContent = st.error || st.halted ? "" : (st.screen ? st.screen.next : "");
     $("bites").textContent = String(st.bites_delivered);
     $("bites-of").textContent = String(st.bites_requested);
     showRefusal(st.refusal ? st.refusal.message : "");
@@ -103,7 +124,7 @@
       ws.send(JSON.stringify({ type: "claim" }));
     }
     for (const id in buttons) {
-      const offered = Boolean(st.controls[id]);
+      const offered = id === "done" ? Boolean(st.done_eating) : Boolean(st.controls[id]);
       const allowed = id === config.stop_control || mine || !held;
       buttons[id].disabled = !(offered && allowed);
     }
@@ -166,17 +187,19 @@
     },
     show() {
       for (const b of Object.values(buttons)) b.classList.remove("scan");
+      $("scan-now").textContent = "";
       const list = this.enabled();
       if (!this.on || !list.length) return;
       const b = list[this.index % list.length];
-      b.classList.add("scan"); b.focus();
+      b.classList.add("scan");          // shown, never focused: the keyboard stays where it is
+      $("scan-now").textContent = "Highlighted: " + b.textContent;
     },
     step() { this.index += 1; this.show(); },
     refresh() { if (this.on) this.show(); },
     start() {
       this.on = true; this.index = 0; this.show();
       clearInterval(this.timer);
-      this.timer = setInterval(() => this.step(), config.single_switch.scan_s * 1000);
+      if (config) this.timer = setInterval(() => this.step(), config.single_switch.scan_s * 1000);
     },
     stop() {
       this.on = false; clearInterval(this.timer);
@@ -189,7 +212,7 @@
   // press chooses the highlighted control; with it off, a short press is the browser's own.
   const hold = { downAt: null, timer: null, fired: false };
   function onKey(e) {
-    if (e.key !== " " && e.code !== "Space") return;
+    if ((e.key !== " " && e.code !== "Space") || !config) return;
     if (e.type === "keydown") {
       if (scan.on) e.preventDefault();
       if (e.repeat || hold.downAt !== null) return;
@@ -213,7 +236,9 @@
       clearTimeout(hold.timer); hold.timer = null; hold.downAt = null;
       if (wasLong || scan.on) e.preventDefault();
       if (scan.on) {
-        if (!wasLong && scan.chosen) press(scan.chosen);
+        if (!wasLong && scan.chosen) {
+        if (scan.chosen === "done") doneEating(); else press(scan.chosen);
+      }
         scan.chosen = null;
         scan.start();               // the scan begins again from the first control
       }
@@ -243,14 +268,20 @@
     const cam = $("camera");
     cam.addEventListener("load", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 200));
     cam.addEventListener("error", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 1000));
-    $("switch-mode").addEventListener("click", (e) => {
-      const on = !scan.on;
-      e.currentTarget.setAttribute("aria-pressed", String(on));
+    // single-switch mode is this screen's (the person's) choice, kept across reloads
+    const setSwitch = (on) => {
+      $("switch-mode").setAttribute("aria-pressed", String(on));
       $("switch-help").hidden = !on;
+      try { localStorage.setItem("robobk.singleSwitch", on ? "1" : "0"); } catch (e) { /* private mode */ }
       if (on) scan.start(); else scan.stop();
-    });
+    };
+    $("switch-mode").addEventListener("click", () => setSwitch(!scan.on));
+    let stored = null;
+    try { stored = localStorage.getItem("robobk.singleSwitch"); } catch (e) { /* private mode */ }
+    if (stored === "1") setSwitch(true);
+    $("message-dismiss").addEventListener("click", () => showMessage(""));
     $("take-control").addEventListener("click", () => post("/api/control", { action: "claim" }).then((r) => {
-      if (r.status !== 200) showRefusal("Another screen controls the arm and is still connected.");
+      if (r.status !== 200) showMessage("Another screen controls the arm and is still connected.");
     }));
     $("settings").addEventListener("submit", (e) => {
       e.preventDefault();
@@ -261,7 +292,7 @@
       };
       if (!$("eye-field").hidden) body.eye_distance_mm = Number($("set-eyes").value);
       post("/api/settings", body, "PUT").then((r) => {
-        $("settings-msg").textContent = r.body.ok ? "Settings saved." : r.body.reason;
+        showMessage(r.body.ok ? "Settings saved." : r.body.reason);
         if (r.body.ok) loadSettings();
       });
     });

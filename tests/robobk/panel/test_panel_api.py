@@ -25,7 +25,7 @@ def test_state_and_events_answer_with_the_net(server):
     r = server.post("/api/events", {"signal": "u6"})
     assert r.status_code == 409
     assert r.json()["outcome"] == "rejected" and r.json()["reason"] == "not enabled"
-    assert r.json()["message"].startswith("u6 refused: the net does not enable it in X0")
+    assert r.json()["message"] == "Next bite is not possible now: Ready for the meal."
     assert server.state()["refusal"]["signal"] == "u6"
     r = server.post("/api/events", {"signal": "u1"})
     assert r.status_code == 200 and r.json()["transition"] == "u1_X0_X1"

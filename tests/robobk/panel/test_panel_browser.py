@@ -29,16 +29,16 @@ def test_a_whole_two_bite_meal_from_the_browser(tmp_path, page):
 
 def _whole_meal(server, page):
     page.goto(server.url + "/")
-    expect(status(page)).to_have_text(re.compile(r"^X0 waiting"), timeout=WAIT)
-    expect(page.locator("#net svg")).to_be_visible()
+    expect(status(page)).to_have_text(re.compile(r"^X0 "), timeout=WAIT)
+    expect(page.locator("#net svg")).to_be_attached()
     expect(page.locator("#place_X0")).to_have_class(re.compile("current"))
     button(page, "Start meal").click()
     for bite in (1, 2):      # X6 waits for the person: the page cannot miss it
-        expect(status(page)).to_have_text(re.compile(r"^X6 feeding"), timeout=WAIT)
+        expect(status(page)).to_have_text(re.compile(r"^X6 "), timeout=WAIT)
         expect(page.locator("#place_X6")).to_have_class(re.compile("current"))
         button(page, "Next bite").click()        # the person says the bite is taken
         expect(page.locator("#bites")).to_have_text(str(bite), timeout=WAIT)
-    expect(status(page)).to_have_text(re.compile(r"^X0 waiting"), timeout=WAIT)
+    expect(status(page)).to_have_text(re.compile(r"^X0 "), timeout=WAIT)
     st = server.state()
     assert st["bites_delivered"] == 2 and st["place"] == "X0"
     # the page timed its first live state and every firing's arrival (make bench reports them)
@@ -74,7 +74,7 @@ def _stop_mid_approach(server, page):
     button(page, "Start meal").click()
     expect(status(page)).to_have_text(re.compile(r"^X5"), timeout=WAIT)
     stop.click()
-    expect(status(page)).to_have_text(re.compile(r"^X8 EMERGENCY STOP"), timeout=WAIT)
+    expect(status(page)).to_have_text(re.compile(r"^X8 Stopped"), timeout=WAIT)
     st = server.state()
     assert st["place"] == "X8" and st["drives_enabled"] is False and st["moving"] is False
     fires = [r for r in server.records() if r["kind"] == "fire"]
@@ -83,7 +83,7 @@ def _stop_mid_approach(server, page):
     expect(button(page, "Pause")).to_be_disabled()
     page.evaluate("""() => fetch('/api/events', {method: 'POST', body: '{"signal": "u10"}',
         headers: {'Content-Type': 'application/json', 'X-Robobk-Client': robobkPanel.client}})""")
-    expect(page.get_by_role("alert")).to_contain_text("u10 refused", timeout=WAIT)
+    expect(page.get_by_role("alert")).to_contain_text("Pause is not possible now", timeout=WAIT)
 
 
 def test_pause_then_resume(server, page):
@@ -96,7 +96,7 @@ def test_pause_then_resume(server, page):
     expect(status(page)).to_have_text(re.compile(r"^X[1-6] "), timeout=WAIT)
     expect(button(page, "Resume")).to_be_disabled()
     button(page, "Pause").click()
-    expect(status(page)).to_have_text(re.compile(r"^X9 waiting for confirmation"), timeout=WAIT)
+    expect(status(page)).to_have_text(re.compile(r"^X9 Paused"), timeout=WAIT)
     assert server.state()["moving"] is False
     button(page, "Resume").click()
     expect(status(page)).to_have_text(re.compile(r"^X0"), timeout=WAIT)
@@ -113,7 +113,7 @@ def test_single_switch_scans_the_enabled_controls_and_a_long_press_stops(server,
     expect(mode).to_have_attribute("aria-pressed", "true")
     scanned = page.locator("button.scan")
     expect(scanned).to_have_text("Start meal")
-    expect(scanned).to_be_focused()
+    expect(scanned).not_to_be_focused()          # shown, never focused: the keyboard stays put
     expect(scanned).to_have_text("Stop", timeout=WAIT)       # the highlight moves on by itself
     # ... only over enabled controls: back to Start meal (caught as it arrives, scan_s ahead)
     page.wait_for_function("document.querySelector('button.scan').textContent === 'Start meal'",
@@ -125,6 +125,8 @@ def test_single_switch_scans_the_enabled_controls_and_a_long_press_stops(server,
     expect(status(page)).to_have_text(re.compile(r"^X8"), timeout=WAIT)
     page.keyboard.up(" ")
     assert [s for s, k in user_events(server.records())] == ["u1", "u8"]
+    page.reload()                                             # the person's choice is kept
+    expect(mode).to_have_attribute("aria-pressed", "true", timeout=WAIT)
 
 
 def test_a_dropped_client_pauses_the_approach(tmp_path, browser):
@@ -175,7 +177,7 @@ def test_the_page_has_no_serious_accessibility_finding(server, page):
     assert AXE.is_file(), f"{AXE} is missing: run make setup (it fetches axe-core with npm)"
     page.goto(server.url + "/")
     expect(status(page)).to_have_text(re.compile(r"^X0"), timeout=WAIT)
-    expect(page.locator("#net svg")).to_be_visible()
+    expect(page.locator("#net svg")).to_be_attached()
     page.add_script_tag(path=str(AXE))
     result = page.evaluate("""async () => await axe.run(document, {
         runOnly: {type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa', 'wcag22aa']}})""")

@@ -59,6 +59,16 @@ def _to_x8(page, server):
     server.wait(lambda st: st["place"] == "X8", what="the stop")
 
 
+def _release_and_home(page, server):
+    """The caregiver releases the stop from the page and sends the arm home."""
+    button(page, "Release stop").click()
+    button(page, "Release the stop").click()
+    server.wait(lambda st: st["place"] == "X9", what="the release")
+    expect(button(page, "Resume")).to_be_enabled(timeout=WAIT)
+    button(page, "Resume").click()
+    server.wait(lambda st: st["place"] == "X0", what="home")
+
+
 def test_only_the_caregiver_releases_a_stop_never_the_switch(srv, page):
     _to_x8(page, srv)
     stop = button(page, "Stop")
@@ -108,3 +118,53 @@ def test_a_long_press_stops_with_single_switch_mode_off(srv, page):
     page.keyboard.up(" ")
     page.wait_for_timeout(300)
     assert [s for s, k in user_events(srv.records())[before:]] == ["u8"]
+    _release_and_home(page, srv)
+
+
+def test_the_page_speaks_the_meal_and_keeps_only_what_is_true(srv, page):
+    page.goto(srv.url + "/")
+    say, nxt = page.locator("#say"), page.locator("#next")
+    expect(say).to_have_text("Ready for the meal", timeout=WAIT)
+    expect(nxt).to_contain_text("Press Start meal")
+    expect(page.locator("#place-code")).to_have_text("X0")
+    # a refusal of the net, in words; gone once it is no longer true (the meal moved on)
+    page.evaluate("""() => fetch('/api/events', {method: 'POST', body: '{"signal": "u6"}',
+        headers: {'Content-Type': 'application/json', 'X-Robobk-Client': robobkPanel.client}})""")
+    refusal = page.locator("#refusal")
+    expect(refusal).to_have_text("Next bite is not possible now: Ready for the meal.", timeout=WAIT)
+    button(page, "Start meal").click()
+    expect(refusal).to_be_hidden(timeout=WAIT)
+    # the page's own message stays through the meal's changes until dismissed
+    page.get_by_role("button", name="Save settings").click()
+    message = page.locator("#message")
+    expect(message).to_contain_text("only while the arm waits", timeout=WAIT)
+    page.wait_for_timeout(1500)
+    expect(message).to_be_visible()
+    page.get_by_role("button", name="Dismiss").click()
+    expect(message).to_be_hidden()
+    # Done eating: the arm moves away and parks; the page says the meal is over
+    button(page, "Done eating").click()
+    expect(say).to_contain_text("The meal is over", timeout=WAIT)
+    srv.wait(lambda st: st["place"] == "X0" and not st["moving"], what="parked")
+    expect(button(page, "Done eating")).to_be_disabled()
+    expect(button(page, "Start meal")).to_be_enabled()
+
+
+def test_a_phone_shows_status_camera_and_stop_without_scrolling_in_dark_mode(srv, browser):
+    ctx = browser.new_context(viewport={"width": 390, "height": 844}, color_scheme="dark",
+                              is_mobile=True, has_touch=True)
+    try:
+        pg = ctx.new_page()
+        pg.goto(srv.url + "/")
+        expect(pg.locator("#say")).not_to_have_text("Connecting to the robot…", timeout=WAIT)
+        for loc in (pg.get_by_role("status"), pg.locator("#camera"), button(pg, "Stop")):
+            bb = loc.bounding_box()
+            assert bb and bb["y"] >= 0 and bb["y"] + bb["height"] <= 844, bb
+        header = pg.locator("header").bounding_box()
+        assert header["height"] < 0.25 * 844, header
+        assert pg.evaluate("getComputedStyle(document.querySelector('header')).position") != "sticky"
+        bg = [int(x) for x in re.findall(r"\d+", pg.evaluate(
+            "getComputedStyle(document.body).backgroundColor"))[:3]]
+        assert _luminance(bg) < 0.05, bg                  # dark mode followed
+    finally:
+        ctx.close()
