@@ -128,7 +128,11 @@ def run(args) -> int:
         raise
     host, port = sock.getsockname()[:2]
     loopback = Guard.is_loopback(args.host)
-    token = None if loopback else new_token()
+    token = token_file = None
+    if not loopback:                    # kept across runs: a paired device stays paired
+        from ..panel.pairing import stored_token
+
+        token, token_file = stored_token(new_token)
     plant = "serial" if args.port else args.plant
 
     def build():
@@ -150,16 +154,26 @@ def run(args) -> int:
     from ..panel.gate import Gate, gated_h11
 
     gate = Gate(panel.connections)
-    app = create_app(session, Guard(token=token, port=port), gate)
+    codes = None
+    if token is not None:
+        from ..panel.pairing import PairingCodes, lan_address
+
+        lan = lan_address(host)
+        lan = f"[{lan}]" if ":" in lan else lan
+        codes = PairingCodes(lambda code: print(
+            f"robobk serve: pairing code {code} — on the phone open http://{lan}:{port}/login "
+            f"and type it, or open http://{lan}:{port}/login#code={code}", flush=True))
+    app = create_app(session, Guard(token=token, port=port, codes=codes), gate)
     shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
     shown = f"[{shown}]" if ":" in shown else shown
     print(f"robobk serve: {plant} plant ({asm.mode}), {args.bites} bites, log {log_path}", flush=True)
     if token is None:
         print(f"robobk serve: open http://{shown}:{port}/", flush=True)
     else:
-        print(f"robobk serve: pairing token {token}", flush=True)
-        print(f"robobk serve: open http://{socket.gethostname()}:{port}/?token={token} "
-              f"(on this machine http://{shown}:{port}/?token={token})", flush=True)
+        print(f"robobk serve: pairing token {token} (kept in {token_file}; delete it to unpair "
+              f"every device)", flush=True)
+        print(f"robobk serve: this machine is {lan} on its network; on this machine open "
+              f"http://{shown}:{port}/login#token={token}", flush=True)
     print("robobk serve: Ctrl-C ends the meal (stop, drives off)", flush=True)
     server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws="websockets-sansio",
                                            http=gated_h11(gate), backlog=gate.max_open,

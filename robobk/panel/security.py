@@ -34,6 +34,9 @@ __all__ = ["Guard", "GuardMiddleware", "COOKIE", "new_token"]
 
 COOKIE = "robobk_panel"
 OPEN_PATHS = ("/login",)
+PAIR_PATH = "/api/pair"         # POST {"code": "123456"} (or {"token": ...}): the cookie
+#: the cookie lasts this long (Chromium's most): a paired device stays paired across restarts
+COOKIE_MAX_AGE_S = 400 * 24 * 3600
 UNSAFE = ("POST", "PUT", "PATCH", "DELETE")
 
 
@@ -44,9 +47,10 @@ def new_token() -> str:
 class Guard:
     """The access rules (see the module notes); ``token=None`` is loopback mode."""
 
-    def __init__(self, token: str | None = None, port: int | None = None):
+    def __init__(self, token: str | None = None, port: int | None = None, codes=None):
         self.token = token
         self.port = port
+        self.codes = codes          # robobk.panel.pairing.PairingCodes, or None
 
     @staticmethod
     def is_loopback(host: str) -> bool:
@@ -113,6 +117,8 @@ class GuardMiddleware:
         if not g.host_ok(h.get("host")):
             return await self._deny(scope, receive, send, 403, "this panel serves its own machine only "
                                     "(expected a loopback Host)")
+        if g.token is not None and path == PAIR_PATH and method == "POST" and not ws:
+            return await self._pair_code(receive, send)
         if g.token is not None and not (path in OPEN_PATHS and method == "GET"):
             qs = parse_qs(scope.get("query_string", b"").decode("latin-1"))
             given = qs.get("token", [None])[0]
@@ -135,11 +141,41 @@ class GuardMiddleware:
                 return await self._deny(scope, receive, send, 415, "expected Content-Type: application/json")
         return await self.app(scope, receive, send)
 
+    def _cookie(self, token) -> tuple[bytes, bytes]:
+        return (b"set-cookie", f"{COOKIE}={token}; Path=/; HttpOnly; SameSite=Strict; "
+                               f"Max-Age={COOKIE_MAX_AGE_S}".encode())
+
     async def _pair(self, send, token):
         await send({"type": "http.response.start", "status": 303, "headers": [
-            (b"location", b"/"), (b"cache-control", b"no-store"),
-            (b"set-cookie", f"{COOKIE}={token}; Path=/; HttpOnly; SameSite=Strict".encode())]})
+            (b"location", b"/"), (b"cache-control", b"no-store"), self._cookie(token)]})
         await send({"type": "http.response.body", "body": b""})
+
+    async def _pair_code(self, receive, send):
+        """``POST /api/pair``: a pairing code (or the token) for the cookie; 1 KB at most."""
+        body = b""
+        while True:
+            msg = await receive()
+            body += msg.get("body", b"")
+            if len(body) > 1024 or not msg.get("more_body"):
+                break
+        try:
+            data = json.loads(body) if len(body) <= 1024 else None
+        except ValueError:
+            data = None
+        data = data if isinstance(data, dict) else {}
+        g = self.guard
+        ok = (g.codes is not None and "code" in data and g.codes.redeem(data["code"])) or (
+            "token" in data and g.token_ok(data["token"]))
+        status = 200 if ok else 401
+        out = json.dumps({"paired": True} if ok else {
+            "error": "wrong or used pairing code: expected the six digits the robot's terminal "
+                     "shows now"}).encode()
+        headers = [(b"content-type", b"application/json"), (b"cache-control", b"no-store"),
+                   (b"content-length", str(len(out)).encode())]
+        if ok:
+            headers.append(self._cookie(g.token))
+        await send({"type": "http.response.start", "status": status, "headers": headers})
+        await send({"type": "http.response.body", "body": out})
 
     async def _deny(self, scope, receive, send, status, message):
         body = json.dumps({"error": message}).encode()

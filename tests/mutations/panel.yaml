@@ -71,3 +71,21 @@ mutations:
       if False:
     kills:
       - tests/robobk/panel/test_panel_hostile.py::test_the_gate_keeps_the_newest_connection_and_closes_slow_ones
+  - id: panel-pairing-code-once
+    mechanism: a pairing code is exchanged for the cookie once; after each use and after 5 wrong tries a new one replaces it
+    file: robobk/panel/pairing.py
+    find: |
+      if self._tries >= MAX_TRIES:
+    replace: |
+      if False:
+    kills:
+      - tests/robobk/panel/test_panel_units.py::test_a_pairing_code_works_once_and_a_guesser_gets_few_tries
+  - id: panel-token-file-owner-only
+    mechanism: the kept pairing token is readable by its owner only
+    file: robobk/panel/pairing.py
+    find: |
+      os.chmod(path, 0o600)
+    replace: |
+      os.chmod(path, 0o644)
+    kills:
+      - tests/robobk/panel/test_panel_units.py::test_a_pairing_code_works_once_and_a_guesser_gets_few_tries

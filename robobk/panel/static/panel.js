@@ -2,6 +2,8 @@
 (function () {
   "use strict";
   const $ = (id) => document.getElementById(id);
+  // nothing secret stays in the address bar or the history (an old ?token= link)
+  if (/[?&]token=/.test(location.search)) history.replaceState(null, "", location.pathname);
   // this screen's id: 128 random bits, a secret it sends only to the server (its credential
   // for the control seat and the heartbeat; the server shows nobody else any client's id)
   const client = Array.from(crypto.getRandomValues(new Uint8Array(16)),

@@ -96,13 +96,19 @@ def shipped_heartbeat_s() -> float:
     return load_panel_config().heartbeat.timeout_s
 
 
-def serve(tmp_path, *extra, time_scale=8.0, bites=2, nofile=None):
+def serve(tmp_path, *extra, time_scale=8.0, bites=2, nofile=None, config=None):
     """``robobk serve`` on the ideal plant; ``nofile``: its open-file limit (RLIMIT_NOFILE)."""
     out = tmp_path / "serve"
+    n = 1
+    while out.exists():                 # a second server in the same test: its own log
+        n += 1
+        out = tmp_path / f"serve{n}"
     cmd = [sys.executable, "-m", "robobk.cli", "serve", "--sim", "--plant", "ideal",
            "--http-port", "0", "--time-scale", str(time_scale), "--bites", str(bites),
            "--out", str(out), *extra]
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    # the pairing token is kept in the XDG config directory: the test's own, never the user's
+    env = dict(os.environ, PYTHONUNBUFFERED="1",
+               XDG_CONFIG_HOME=str(config or tmp_path / "config"))
     def limit():
         import resource
         resource.setrlimit(resource.RLIMIT_NOFILE, (nofile, nofile))

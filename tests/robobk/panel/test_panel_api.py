@@ -80,13 +80,33 @@ def test_bound_beyond_loopback_every_client_needs_the_token(tmp_path, page):
         cookie = r.headers["set-cookie"]
         assert "HttpOnly" in cookie and "SameSite=Strict" in cookie
         assert httpx.get(s.url + "/api/state", cookies=r.cookies).json()["place"] == "X0"
-        page.goto(s.url + f"/?token={s.token}")                 # the printed URL
+        # the pairing code: printed with the address a phone can reach, used once
+        text = "".join(s.lines)
+        assert re.search(r"this machine is \d+\.\d+\.\d+\.\d+ on its network", text), text
+        code = re.findall(r"pairing code (\d{6})", text)[-1]
+        assert httpx.post(s.url + "/api/pair", json={"code": "000000" if code != "000000"
+                                                     else "111111"}).status_code == 401
+        r = httpx.post(s.url + "/api/pair", json={"code": code})
+        assert r.status_code == 200 and "Max-Age=" in r.headers["set-cookie"]
+        assert httpx.get(s.url + "/api/state", cookies=r.cookies).json()["place"] == "X0"
+        assert httpx.post(s.url + "/api/pair", json={"code": code}).status_code == 401  # once
+        fresh = re.findall(r"pairing code (\d{6})", "".join(s.lines))[-1]
+        assert fresh != code
+        page.goto(s.url + f"/login#code={fresh}")                 # the printed address
         from playwright.sync_api import expect
         expect(page.get_by_role("status")).to_have_text(re.compile("^X0"), timeout=60_000)
+        assert page.url == s.url + "/" and fresh not in page.evaluate("location.href")
         page.get_by_role("button", name="Start meal", exact=True).click()
         expect(page.get_by_role("status")).to_have_text(re.compile("^X[1-6] "), timeout=60_000)
     finally:
         s.stop()
+    kept = tmp_path / "config" / "robobk" / "panel-token"
+    assert kept.read_text().strip() == s.token and kept.stat().st_mode & 0o077 == 0
+    again = serve(tmp_path, "--host", "0.0.0.0")                 # the next run: the same token
+    try:
+        assert again.token == s.token
+    finally:
+        again.stop()
 
 
 def test_ctrl_c_ends_the_meal_with_the_drives_off(server):

@@ -206,3 +206,21 @@ def test_the_persons_eye_spacing_scales_the_distance_the_camera_estimates():
     assert after.distance_m * after.eye_px == pytest.approx(
         before.distance_m * before.eye_px * 58.0 / 63.0, rel=1e-6)
     assert after.distance_m == pytest.approx(600.0 * 0.058 / after.eye_px, rel=1e-6)
+
+
+def test_a_pairing_code_works_once_and_a_guesser_gets_few_tries(tmp_path, monkeypatch):
+    from robobk.panel.pairing import MAX_TRIES, PairingCodes, stored_token
+
+    printed = []
+    codes = PairingCodes(printed.append)
+    first = codes.code
+    assert codes.redeem(first) and not codes.redeem(first) and printed == [first, codes.code]
+    second = codes.code
+    for _ in range(MAX_TRIES):
+        assert not codes.redeem("not a code")
+    assert codes.code != second and not codes.redeem(second)   # guessed out: a new code
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path))
+    made = iter(["t" * 32, "u" * 32])
+    tok, path = stored_token(lambda: next(made))
+    assert stored_token(lambda: next(made))[0] == tok == "t" * 32     # kept across runs
+    assert path == tmp_path / "robobk" / "panel-token" and path.stat().st_mode & 0o077 == 0
