@@ -49,6 +49,25 @@ def place_words(net, place: str) -> str:
     return desc.split(":", 1)[0].strip()
 
 
+def _why(ev: dict) -> str:
+    """Who or what posted the event that led here, in words (for a pause or a stop)."""
+    src, data = str(ev.get("source", "")), ev.get("data") or {}
+    if src == "panel:heartbeat":
+        return ("the screen in control let go of the arm" if data.get("released") else
+                "the screen in control stopped answering (closed, asleep or out of reach)")
+    if src.startswith("user:"):
+        return "a person pressed it on a screen"
+    if src.startswith("plant:"):
+        return "the arm reported " + src.split(":", 1)[1].replace("_", " ")
+    if src.startswith("timeout:"):
+        return "a step took too long (" + src.split(":", 1)[1] + ")"
+    if src.startswith(("action:", "action_error:")):
+        return str(data.get("reason") or "the robot's own check")
+    if src == "panel:shutdown":
+        return "the panel was shut down"
+    return src
+
+
 class PanelSession:
     """See the module notes.
 
@@ -80,6 +99,7 @@ class PanelSession:
         self._state: dict = {}
         self._state_seq = 0
         self._last_refusal: dict | None = None
+        self._why = ""                      # what led to the current place, in words
         self._last_fire_wall: float | None = None
         self._frame = None
         self._frame_wall = 0.0
@@ -89,6 +109,9 @@ class PanelSession:
         self.summary: dict | None = None
         self._calls: list = []            # (fn, done event, result box) for the loop thread
         self._bite_place, self._bite_signal = self._find_bite_place()
+        # where the page says why the arm is there: the stop and the pause (their actions)
+        self._explained = {p for p, a in self.sup.bindings.items()
+                           if a in ("emergency_stop", "hold_for_confirmation")}
         self._home_place = next((p for p, a in self.sup.bindings.items() if a == "park"), None)
         self.sup.add_listener(self._on_record)
         self._publish(force=True)
@@ -244,6 +267,7 @@ class PanelSession:
         ev = rec.get("event") or {}
         if kind == "fire":
             self._last_fire_wall = time.time()
+            self._why = _why(ev)
             if (self._bite_place is not None and ev.get("signal") == self._bite_signal
                     and rec.get("transition") in self._bite_transitions
                     and not (ev.get("data") or {}).get("done")      # "done eating": no bite
@@ -297,7 +321,8 @@ class PanelSession:
             say = f"{sc.finished}: {meal.bites_delivered} of {meal.bites} bites"
         if sc.moving and self.asm.plant.joint_state().moving:
             say = sc.moving
-        return {"say": say, "next": sc.next}
+        return {"say": say, "next": sc.next,
+                "why": self._why if place in self._explained else ""}
 
     def _find_bite_place(self):
         """The place bound to ``hold_for_bite`` and the signal that leaves it (the bite taken)."""

@@ -111,6 +111,10 @@
     $("place-code").textContent = st.place;
     $("say").textContent = say;
     $("next").textContent = st.error || st.halted ? "" : (st.screen ? st.screen.next : "");
+    // why the arm paused or stopped (a closed screen, the hold button, a check of its own)
+    const why = st.screen && st.screen.why ? st.screen.why : "";
+    $("why").textContent = why ? "Why: " + why + "." : "";
+    $("why").hidden = !why;
     $("bites").textContent = String(st.bites_delivered);
     $("bites-of").textContent = String(st.bites_requested);
     showRefusal(st.refusal ? st.refusal.message : "");

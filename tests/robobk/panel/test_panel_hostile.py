@@ -92,6 +92,7 @@ def test_a_seat_let_go_near_the_face_pauses_the_arm(panel):
     pause = [r for r in logged if r["kind"] == "fire" and r["event"]["source"] == "panel:heartbeat"]
     assert pause and pause[0]["transition"] == "u10_X4_X9"
     assert pause[0]["event"]["data"] == {"released": True}
+    assert s.state()["screen"]["why"] == "the screen in control let go of the arm"
 
 
 def _asgi_post(app, chunks, headers=()):
