@@ -89,3 +89,12 @@ mutations:
       os.chmod(path, 0o644)
     kills:
       - tests/robobk/panel/test_panel_units.py::test_a_pairing_code_works_once_and_a_guesser_gets_few_tries
+  - id: panel-camera-no-stale-faces
+    mechanism: the camera view draws only the faces vision found in the frame shown (never an older frame's)
+    file: robobk/panel/session.py
+    find: |
+      if frame is None or seen is None or getattr(seen, "time", None) != frame.time:
+    replace: |
+      if frame is None:
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_the_camera_view_draws_only_the_current_frames_faces

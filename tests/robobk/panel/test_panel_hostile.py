@@ -207,3 +207,22 @@ def test_the_meal_ends_after_its_bites_and_done_eating_ends_it_early(panel):
     assert trail[-2:] in (["u10_X1_X9", "u1_X9_X0"], ["u10_X2_X9", "u1_X9_X0"],
                           ["u10_X3_X9", "u1_X9_X0"]), trail[-4:]
     assert trail.count("u6_X6_X7") == 2 and trail.count("u10_X7_X0") == 2
+
+
+def test_the_camera_view_draws_only_the_current_frames_faces(panel):
+    """A face vision found in an older frame is not drawn over the current one."""
+    from dataclasses import replace
+    from types import SimpleNamespace
+
+    from robobk.plants import CameraFrame
+
+    s, _ = panel
+    old, now = CameraFrame(1.0, None, {}), CameraFrame(2.0, None, {})
+    face = object()
+    # the actions' vision as the session reads it: the frame it last looked at, its faces
+    s.asm.meal.perception = SimpleNamespace(vision=SimpleNamespace(_last_frame=old,
+                                                                   last_faces=[face]))
+    s._frame = now
+    assert s.camera_view() == (now, [])
+    s._frame = replace(old)                  # the session's copy of the frame vision saw
+    assert s.camera_view()[1] == [face]
