@@ -216,7 +216,18 @@
 
   // The switch (Space).  A long press is Stop whatever the mode; with scanning on, a short
   // press chooses the highlighted control; with it off, a short press is the browser's own.
-  const hold = { downAt: null, timer: null, fired: false };
+  // single-switch mode is this screen's (the person's) choice, kept across reloads
+  function setSwitch(on) {
+    $("switch-mode").setAttribute("aria-pressed", String(on));
+    $("switch-help").hidden = !on;
+    try { localStorage.setItem("robobk.singleSwitch", on ? "1" : "0"); } catch (e) { /* private mode */ }
+    if (on) scan.start(); else scan.stop();
+  }
+
+  // with scanning off and nothing focused, three short presses of the switch within
+  // TAPS_MS turn scanning on: the person needs no one to do it for them
+  const TAPS_MS = 2000;
+  const hold = { downAt: null, timer: null, fired: false, taps: [] };
   function onKey(e) {
     if ((e.key !== " " && e.code !== "Space") || !config) return;
     if (e.type === "keydown") {
@@ -241,10 +252,18 @@
       const wasLong = hold.fired;
       clearTimeout(hold.timer); hold.timer = null; hold.downAt = null;
       if (wasLong || scan.on) e.preventDefault();
+      const idle = !document.activeElement || document.activeElement === document.body;
+      if (!scan.on && !wasLong && idle) {
+        e.preventDefault();
+        const t = performance.now();
+        hold.taps = hold.taps.filter((x) => t - x < TAPS_MS).concat([t]);
+        if (hold.taps.length >= 3) { hold.taps = []; setSwitch(true); }
+        return;
+      }
       if (scan.on) {
         if (!wasLong && scan.chosen) {
-        if (scan.chosen === "done") doneEating(); else press(scan.chosen);
-      }
+          if (scan.chosen === "done") doneEating(); else press(scan.chosen);
+        }
         scan.chosen = null;
         scan.start();               // the scan begins again from the first control
       }
@@ -274,13 +293,6 @@
     const cam = $("camera");
     cam.addEventListener("load", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 200));
     cam.addEventListener("error", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 1000));
-    // single-switch mode is this screen's (the person's) choice, kept across reloads
-    const setSwitch = (on) => {
-      $("switch-mode").setAttribute("aria-pressed", String(on));
-      $("switch-help").hidden = !on;
-      try { localStorage.setItem("robobk.singleSwitch", on ? "1" : "0"); } catch (e) { /* private mode */ }
-      if (on) scan.start(); else scan.stop();
-    };
     $("switch-mode").addEventListener("click", () => setSwitch(!scan.on));
     let stored = null;
     try { stored = localStorage.getItem("robobk.singleSwitch"); } catch (e) { /* private mode */ }

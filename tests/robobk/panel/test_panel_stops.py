@@ -168,3 +168,16 @@ def test_a_phone_shows_status_camera_and_stop_without_scrolling_in_dark_mode(srv
         assert _luminance(bg) < 0.05, bg                  # dark mode followed
     finally:
         ctx.close()
+
+
+def test_the_person_turns_scanning_on_with_the_switch_alone(srv, page):
+    page.goto(srv.url + "/")
+    expect(button(page, "Start meal")).to_be_enabled(timeout=WAIT)
+    mode = page.get_by_role("button", name="Single-switch mode")
+    assert mode.get_attribute("aria-pressed") == "false"
+    for _ in range(3):                                 # nothing focused: three short presses
+        page.keyboard.press(" ")
+    expect(mode).to_have_attribute("aria-pressed", "true")
+    expect(page.locator("button.scan")).to_have_count(1)
+    assert place(srv) == "X0"                          # the presses chose nothing
+    assert page.evaluate("document.activeElement === document.body")
