@@ -49,6 +49,25 @@ def place_words(net, place: str) -> str:
     return desc.split(":", 1)[0].strip()
 
 
+def _why(ev: dict) -> str:
+    """Who or what posted the event that led here, in words (for a pause or a stop)."""
+    src, data = str(ev.get("source", "")), ev.get("data") or {}
+    if src == "panel:heartbeat":
+        return ("the screen in control let go of the arm" if data.get("released") else
+                "the screen in control stopped answering (closed, asleep or out of reach)")
+    if src.startswith("user:"):
+        return "a person pressed it on a screen"
+    if src.startswith("plant:"):
+        return "the arm reported " + src.split(":", 1)[1].replace("_", " ")
+    if src.startswith("timeout:"):
+        return "a step took too long (" + src.split(":", 1)[1] + ")"
+    if src.startswith(("action:", "action_error:")):
+        return str(data.get("reason") or "the robot's own check")
+    if src == "panel:shutdown":
+        return "the panel was shut down"
+    return src
+
+
 class PanelSession:
     """See the module notes.
 
@@ -80,6 +99,7 @@ class PanelSession:
         self._state: dict = {}
         self._state_seq = 0
         self._last_refusal: dict | None = None
+        self._why = ""                      # what led to the current place, in words
         self._last_fire_wall: float | None = None
         self._frame = None
         self._frame_wall = 0.0
@@ -89,6 +109,10 @@ class PanelSession:
         self.summary: dict | None = None
         self._calls: list = []            # (fn, done event, result box) for the loop thread
         self._bite_place, self._bite_signal = self._find_bite_place()
+        # where the page says why the arm is there: the stop and the pause (their actions)
+        self._explained = {p for p, a in self.sup.bindings.items()
+                           if a in ("emergency_stop", "hold_for_confirmation")}
+        self._home_place = next((p for p, a in self.sup.bindings.items() if a == "park"), None)
         self.sup.add_listener(self._on_record)
         self._publish(force=True)
 
@@ -177,6 +201,36 @@ class PanelSession:
             return self._results.get(ev.seq) or {"kind": "timeout", "event": {"signal": signal,
                                                                               "source": source}}
 
+    def done_eating(self, source: str = "user:web", data=None) -> dict:
+        """End the meal ("Done eating"): no more bites; post the panel's ``done_eating``
+        signals for the current place in turn (the arm moves away and parks).  The last
+        record, or ``{"kind": "reject", "reason": "not offered"}`` where it is not offered."""
+        table = self.config.done_eating
+        place = self.sup.place
+        if place not in table:
+            return {"kind": "reject", "reason": "not offered", "event": {"signal": "done"}}
+
+        def end():
+            self.asm.meal.ended = True
+            self._publish(force=True)
+        self.in_loop(end)
+        rec = {"kind": "fire", "event": {"signal": "done", "source": source}, "marking": None}
+        for sig in table[place]:
+            rec = self.command(sig, source, {**(data or {}), "done": True})
+            if rec.get("kind") != "fire":
+                break
+        return rec
+
+    def before_start(self, signal: str) -> bool:
+        """A finished meal begins again when the person starts one (bites from zero);
+        True when it did.  Call it before posting ``signal``."""
+        start = self.sup.config.event_signals.get("start_requested", "u1")
+        meal = self.asm.meal
+        if signal != start or self.sup.place != self._home_place or not meal.finished:
+            return False
+        self.in_loop(meal.new_meal)
+        return True
+
     def in_loop(self, fn: Callable[[], object], timeout: float = 5.0):
         """Run ``fn()`` in the loop thread between two steps and return its result.
 
@@ -213,8 +267,10 @@ class PanelSession:
         ev = rec.get("event") or {}
         if kind == "fire":
             self._last_fire_wall = time.time()
+            self._why = _why(ev)
             if (self._bite_place is not None and ev.get("signal") == self._bite_signal
                     and rec.get("transition") in self._bite_transitions
+                    and not (ev.get("data") or {}).get("done")      # "done eating": no bite
                     and str(ev.get("source", "")).startswith(("user:", "plant:"))):
                 meal = self.asm.meal      # the person said so: the bite is taken
                 meal.bites_delivered += 1
@@ -223,7 +279,7 @@ class PanelSession:
             self._last_refusal = {"signal": ev.get("signal"), "source": ev.get("source"),
                                   "reason": rec.get("reason"), "place": self.sup.place,
                                   "message": self.refusal_message(rec)}
-        elif kind == "fire" and str(ev.get("source", "")).startswith("user:"):
+        elif kind == "fire":          # the place changed: what was refused may be offered now
             self._last_refusal = None
         seq = ev.get("seq")
         if seq is not None:
@@ -237,18 +293,36 @@ class PanelSession:
         self._publish(force=True)
 
     def refusal_message(self, rec: dict) -> str:
+        """Why a command was refused, in words ("Pause is not possible now: Take the bite")."""
         ev = rec.get("event") or {}
         sig, place = ev.get("signal"), self.sup.place
-        words = place_words(self.net, place)
+        name = next((c.name for c in self.config.controls if c.signal_in(place) == sig),
+                    None) or next((c.name for c in self.config.controls if sig in c.signals),
+                                  str(sig))
         reason = rec.get("reason")
+        now = self.screen(place)["say"]
         if reason == "not enabled":
-            return (f"{sig} refused: the net does not enable it in {place}"
-                    + (f" ({words})" if words else ""))
+            return f"{name} is not possible now: {now}."
         if reason == "halted":
-            return f"{sig} refused: the supervisor halted after a forced stop"
-        if reason == "ambiguous":
-            return f"{sig} refused: it enables several transitions ({', '.join(rec.get('candidates', []))})"
-        return f"{sig} refused: {reason}"
+            return f"{name} is not possible: the robot stopped itself after a fault; restart it."
+        return f"{name} was not done: {reason}."
+
+    def screen(self, place: str | None = None) -> dict:
+        """What the page says now: ``{"say", "next"}`` (:class:`~robobk.panel.config.Screen`)."""
+        place = self.sup.place if place is None else place
+        sc = self.config.screens.get(place)
+        if sc is None:
+            return {"say": place_words(self.net, place) or place, "next": ""}
+        meal = self.asm.meal
+        say = sc.say
+        if sc.mouth_open and self.asm.mouth_open:
+            say = sc.mouth_open
+        if sc.finished and meal.finished and meal.bites_delivered + int(meal.ended) > 0:
+            say = f"{sc.finished}: {meal.bites_delivered} of {meal.bites} bites"
+        if sc.moving and self.asm.plant.joint_state().moving:
+            say = sc.moving
+        return {"say": say, "next": sc.next,
+                "why": self._why if place in self._explained else ""}
 
     def _find_bite_place(self):
         """The place bound to ``hold_for_bite`` and the signal that leaves it (the bite taken)."""
@@ -305,6 +379,7 @@ class PanelSession:
         return {
             "place": place,
             "place_words": place_words(self.net, place),
+            "screen": self.screen(place),
             "marking": {k: v for k, v in sup.marking_dict().items() if v},
             "bites_delivered": meal.bites_delivered,
             "bites_requested": meal.bites,
@@ -316,8 +391,10 @@ class PanelSession:
             "drives_enabled": bool(js.drives_enabled),
             "halted": sup.halted,
             "refusal": self._last_refusal,
-            "controller": self.seat.current(),
+            "controlled": self.seat.current() is not None,   # never who: the id is a secret
             "mouth_open_mode": self.asm.mouth_open,
+            "meal_finished": meal.finished,
+            "done_eating": place in self.config.done_eating and not meal.ended,
             "fired_wall": self._last_fire_wall,
             "error": self._error,
         }
@@ -354,6 +431,9 @@ class PanelSession:
         v = getattr(getattr(self.asm.meal, "perception", None), "vision", None)
         if v is None or getattr(self.asm, "camera", None) is not None:
             return frame, None
+        seen = getattr(v, "_last_frame", None)      # the frame vision last looked at
+        if frame is None or seen is None or getattr(seen, "time", None) != frame.time:
+            return frame, []          # not this frame's: draw none (never a stale face box)
         return frame, list(v.last_faces)
 
     def _grab_frame(self) -> None:

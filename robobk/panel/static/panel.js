@@ -2,8 +2,12 @@
 (function () {
   "use strict";
   const $ = (id) => document.getElementById(id);
-  const client = (window.crypto && crypto.randomUUID) ? crypto.randomUUID()
-    : String(Math.random()).slice(2);
+  // nothing secret stays in the address bar or the history (an old ?token= link)
+  if (/[?&]token=/.test(location.search)) history.replaceState(null, "", location.pathname);
+  // this screen's id: 128 random bits, a secret it sends only to the server (its credential
+  // for the control seat and the heartbeat; the server shows nobody else any client's id)
+  const client = Array.from(crypto.getRandomValues(new Uint8Array(16)),
+    (b) => b.toString(16).padStart(2, "0")).join("");
   const perf = { firstState: null, latencies: [] };
   window.robobkPanel = { client, perf, state: null, config: null };
   let config = null, state = null, ws = null, beat = null, worker = null, lastClaim = -1e9;
@@ -17,19 +21,34 @@
     }).then((r) => r.json().then((j) => ({ status: r.status, body: j })));
   }
 
+  // the net's refusal: shown while it is still true (the server clears it once the place moves on)
   function showRefusal(text) {
     const el = $("refusal");
     if (text) { el.textContent = text; el.hidden = false; } else { el.textContent = ""; el.hidden = true; }
   }
 
-  function press(id) {
+  // this page's own messages: they stay until dismissed or replaced by the next one
+  function showMessage(text) {
+    $("message-text").textContent = text || "";
+    $("message").hidden = !text;
+  }
+
+  function press(id, confirmed) {
     if (!state || !config) return;
     const sig = state.controls[id];
     if (!sig) return;
-    post("/api/events", { signal: sig, control: id }).then((r) => {
-      if (r.body.outcome === "refused") showRefusal(r.body.reason);
-      else if (r.body.outcome === "rejected") showRefusal(r.body.message);
-    }).catch(() => showRefusal("The robot did not answer: check the connection."));
+    const body = { signal: sig, control: id };
+    if (confirmed) body.confirm = true;
+    post("/api/events", body).then((r) => {
+      if (r.body.outcome === "refused") showMessage(r.body.reason);
+    }).catch(() => showMessage("The robot did not answer: check the connection."));
+  }
+
+  function doneEating() {
+    post("/api/meal", { action: "done" }).then((r) => {
+      if (r.status === 403) showMessage(r.body.reason);
+      else if (r.status !== 200) showMessage(r.body.message || "Done eating is not possible now.");
+    }).catch(() => showMessage("The robot did not answer: check the connection."));
   }
 
   function build(cfg) {
@@ -42,9 +61,35 @@
       b.type = "button"; b.textContent = c.name; b.dataset.control = c.id; b.disabled = true;
       if (c.id === cfg.stop_control) { b.className = "stop"; slot.appendChild(b); }
       else box.appendChild(b);
-      b.addEventListener("click", () => press(c.id));
+      if (c.caregiver) {      // the caregiver's alone: a dialog asks first, the switch never
+        b.classList.add("caregiver");
+        b.addEventListener("click", () => askConfirm(c.id));
+      } else b.addEventListener("click", () => press(c.id));
       buttons[c.id] = b;
     }
+    const d = document.createElement("button");      // ends the meal: the arm moves away, parks
+    d.type = "button"; d.textContent = "Done eating"; d.dataset.control = "done"; d.disabled = true;
+    d.className = "secondary";
+    d.addEventListener("click", doneEating);
+    box.appendChild(d);
+    buttons.done = d;
+    if (scan.on) scan.start();          // turned on (kept from the last visit) before the hello
+  }
+
+  // the caregiver's confirmation: only a pointer's click or Enter on "Release the stop"
+  // confirms (a Space press, what a person's switch sends, does not)
+  let asking = null;
+  function askConfirm(id) {
+    asking = id;
+    const d = $("confirm");
+    if (!d.open) d.showModal();
+    $("confirm-no").focus();
+  }
+  function answerConfirm(yes) {
+    const id = asking;
+    asking = null;
+    $("confirm").close();
+    if (yes && id) press(id, true);
   }
 
   function highlight(place) {
@@ -60,16 +105,21 @@
     const first = state === null;
     const fired = state ? state.fired_wall : null;
     state = st; window.robobkPanel.state = st;
-    const words = st.place_words ? " " + st.place_words : "";
-    let extra = "";
-    if (st.error) extra = " — the control loop stopped: " + st.error;
-    else if (st.halted) extra = " — halted";
-    $("status").textContent = st.place + words + extra;
+    let say = st.screen ? st.screen.say : st.place_words;
+    if (st.error) say = "The robot's control stopped: " + st.error + ". It is stopped; restart it.";
+    else if (st.halted) say = "The robot stopped itself after a fault; restart it.";
+    $("place-code").textContent = st.place;
+    $("say").textContent = say;
+    $("next").textContent = st.error || st.halted ? "" : (st.screen ? st.screen.next : "");
+    // why the arm paused or stopped (a closed screen, the hold button, a check of its own)
+    const why = st.screen && st.screen.why ? st.screen.why : "";
+    $("why").textContent = why ? "Why: " + why + "." : "";
+    $("why").hidden = !why;
     $("bites").textContent = String(st.bites_delivered);
     $("bites-of").textContent = String(st.bites_requested);
     showRefusal(st.refusal ? st.refusal.message : "");
     const mine = st.you ? st.you.controlling : false;
-    const held = st.controller !== null && st.controller !== undefined;
+    const held = Boolean(st.controlled);
     $("seat").textContent = mine ? "This screen controls the arm."
       : held ? "View only: another screen controls the arm. You can still Stop."
         : "Nobody controls the arm yet.";
@@ -80,7 +130,7 @@
       ws.send(JSON.stringify({ type: "claim" }));
     }
     for (const id in buttons) {
-      const offered = Boolean(st.controls[id]);
+      const offered = id === "done" ? Boolean(st.done_eating) : Boolean(st.controls[id]);
       const allowed = id === config.stop_control || mine || !held;
       buttons[id].disabled = !(offered && allowed);
     }
@@ -137,20 +187,25 @@
   // ---- single-switch mode: automatic scanning over the enabled controls
   const scan = {
     on: false, index: -1, timer: null, downAt: null, longTimer: null, chosen: null,
-    enabled() { return Object.values(buttons).filter((b) => !b.disabled); },
+    // the person's switch never reaches a caregiver's control (releasing a stop)
+    enabled() {
+      return Object.values(buttons).filter((b) => !b.disabled && !b.classList.contains("caregiver"));
+    },
     show() {
       for (const b of Object.values(buttons)) b.classList.remove("scan");
+      $("scan-now").textContent = "";
       const list = this.enabled();
       if (!this.on || !list.length) return;
       const b = list[this.index % list.length];
-      b.classList.add("scan"); b.focus();
+      b.classList.add("scan");          // shown, never focused: the keyboard stays where it is
+      $("scan-now").textContent = "Highlighted: " + b.textContent;
     },
     step() { this.index += 1; this.show(); },
     refresh() { if (this.on) this.show(); },
     start() {
       this.on = true; this.index = 0; this.show();
       clearInterval(this.timer);
-      this.timer = setInterval(() => this.step(), config.single_switch.scan_s * 1000);
+      if (config) this.timer = setInterval(() => this.step(), config.single_switch.scan_s * 1000);
     },
     stop() {
       this.on = false; clearInterval(this.timer);
@@ -159,28 +214,59 @@
   };
   window.robobkPanel.scan = scan;
 
+  // The switch (Space).  A long press is Stop whatever the mode; with scanning on, a short
+  // press chooses the highlighted control; with it off, a short press is the browser's own.
+  // single-switch mode is this screen's (the person's) choice, kept across reloads
+  function setSwitch(on) {
+    $("switch-mode").setAttribute("aria-pressed", String(on));
+    $("switch-help").hidden = !on;
+    try { localStorage.setItem("robobk.singleSwitch", on ? "1" : "0"); } catch (e) { /* private mode */ }
+    if (on) scan.start(); else scan.stop();
+  }
+
+  // with scanning off and nothing focused, three short presses of the switch within
+  // TAPS_MS turn scanning on: the person needs no one to do it for them
+  const TAPS_MS = 2000;
+  const hold = { downAt: null, timer: null, fired: false, taps: [] };
   function onKey(e) {
-    if (!scan.on || (e.key !== " " && e.code !== "Space")) return;
-    e.preventDefault();
+    if ((e.key !== " " && e.code !== "Space") || !config) return;
     if (e.type === "keydown") {
-      if (e.repeat || scan.downAt !== null) return;
-      scan.downAt = performance.now();
-      // the highlight holds while the switch is down: the release chooses what was
-      // highlighted when the person pressed, even if the scan was due to move on
-      clearInterval(scan.timer);
-      const list = scan.enabled();
-      scan.chosen = list.length ? list[scan.index % list.length].dataset.control : null;
-      scan.longTimer = setTimeout(() => {
-        scan.longTimer = null;
+      if (scan.on) e.preventDefault();
+      if (e.repeat || hold.downAt !== null) return;
+      hold.downAt = performance.now(); hold.fired = false;
+      hold.timer = setTimeout(() => {
+        hold.timer = null; hold.fired = true;
+        // the release of the switch must not click what has the focus
+        if (document.activeElement && document.activeElement.blur) document.activeElement.blur();
         press(config.stop_control);
       }, config.single_switch.long_press_s * 1000);
+      if (scan.on) {
+        // the highlight holds while the switch is down: the release chooses what was
+        // highlighted when the person pressed, even if the scan was due to move on
+        clearInterval(scan.timer);
+        const list = scan.enabled();
+        scan.chosen = list.length ? list[scan.index % list.length].dataset.control : null;
+      }
     } else {
-      if (scan.downAt === null) return;
-      const wasLong = scan.longTimer === null;
-      clearTimeout(scan.longTimer); scan.longTimer = null; scan.downAt = null;
-      if (!wasLong && scan.chosen) press(scan.chosen);
-      scan.chosen = null;
-      scan.start();                 // the scan begins again from the first control
+      if (hold.downAt === null) return;
+      const wasLong = hold.fired;
+      clearTimeout(hold.timer); hold.timer = null; hold.downAt = null;
+      if (wasLong || scan.on) e.preventDefault();
+      const idle = !document.activeElement || document.activeElement === document.body;
+      if (!scan.on && !wasLong && idle) {
+        e.preventDefault();
+        const t = performance.now();
+        hold.taps = hold.taps.filter((x) => t - x < TAPS_MS).concat([t]);
+        if (hold.taps.length >= 3) { hold.taps = []; setSwitch(true); }
+        return;
+      }
+      if (scan.on) {
+        if (!wasLong && scan.chosen) {
+          if (scan.chosen === "done") doneEating(); else press(scan.chosen);
+        }
+        scan.chosen = null;
+        scan.start();               // the scan begins again from the first control
+      }
     }
   }
 
@@ -207,14 +293,13 @@
     const cam = $("camera");
     cam.addEventListener("load", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 200));
     cam.addEventListener("error", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 1000));
-    $("switch-mode").addEventListener("click", (e) => {
-      const on = !scan.on;
-      e.currentTarget.setAttribute("aria-pressed", String(on));
-      $("switch-help").hidden = !on;
-      if (on) scan.start(); else scan.stop();
-    });
+    $("switch-mode").addEventListener("click", () => setSwitch(!scan.on));
+    let stored = null;
+    try { stored = localStorage.getItem("robobk.singleSwitch"); } catch (e) { /* private mode */ }
+    if (stored === "1") setSwitch(true);
+    $("message-dismiss").addEventListener("click", () => showMessage(""));
     $("take-control").addEventListener("click", () => post("/api/control", { action: "claim" }).then((r) => {
-      if (r.status !== 200) showRefusal("Another screen controls the arm and is still connected.");
+      if (r.status !== 200) showMessage("Another screen controls the arm and is still connected.");
     }));
     $("settings").addEventListener("submit", (e) => {
       e.preventDefault();
@@ -225,10 +310,16 @@
       };
       if (!$("eye-field").hidden) body.eye_distance_mm = Number($("set-eyes").value);
       post("/api/settings", body, "PUT").then((r) => {
-        $("settings-msg").textContent = r.body.ok ? "Settings saved." : r.body.reason;
+        showMessage(r.body.ok ? "Settings saved." : r.body.reason);
         if (r.body.ok) loadSettings();
       });
     });
+    $("confirm-yes").addEventListener("click", (e) => { if (e.detail > 0) answerConfirm(true); });
+    $("confirm-yes").addEventListener("keydown", (e) => {
+      if (e.key === "Enter") { e.preventDefault(); answerConfirm(true); }
+    });
+    $("confirm-no").addEventListener("click", () => answerConfirm(false));
+    $("confirm").addEventListener("cancel", () => { asking = null; });
     document.addEventListener("keydown", onKey, true);
     document.addEventListener("keyup", onKey, true);
     loadSettings();

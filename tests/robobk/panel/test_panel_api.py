@@ -25,7 +25,7 @@ def test_state_and_events_answer_with_the_net(server):
     r = server.post("/api/events", {"signal": "u6"})
     assert r.status_code == 409
     assert r.json()["outcome"] == "rejected" and r.json()["reason"] == "not enabled"
-    assert r.json()["message"].startswith("u6 refused: the net does not enable it in X0")
+    assert r.json()["message"] == "Next bite is not possible now: Ready for the meal."
     assert server.state()["refusal"]["signal"] == "u6"
     r = server.post("/api/events", {"signal": "u1"})
     assert r.status_code == 200 and r.json()["transition"] == "u1_X0_X1"
@@ -39,7 +39,7 @@ def test_state_and_events_answer_with_the_net(server):
     assert user_events(recs) == [("u6", "reject"), ("u1", "fire"), ("u8", "fire")]
     # the clicks the panel refused itself are in the log too, as panel records
     refused = [(r["signal"], r["client"]) for r in recs if r["kind"] == "panel"]
-    assert refused == [("u2", "test"), ("u10", "other-screen")]
+    assert refused == [("u2", server.label("test")), ("u10", server.label("other-screen"))]
 
 
 def test_requests_from_elsewhere_are_refused(server):
@@ -80,13 +80,33 @@ def test_bound_beyond_loopback_every_client_needs_the_token(tmp_path, page):
         cookie = r.headers["set-cookie"]
         assert "HttpOnly" in cookie and "SameSite=Strict" in cookie
         assert httpx.get(s.url + "/api/state", cookies=r.cookies).json()["place"] == "X0"
-        page.goto(s.url + f"/?token={s.token}")                 # the printed URL
+        # the pairing code: printed with the address a phone can reach, used once
+        text = "".join(s.lines)
+        assert re.search(r"this machine is \d+\.\d+\.\d+\.\d+ on its network", text), text
+        code = re.findall(r"pairing code (\d{6})", text)[-1]
+        assert httpx.post(s.url + "/api/pair", json={"code": "000000" if code != "000000"
+                                                     else "111111"}).status_code == 401
+        r = httpx.post(s.url + "/api/pair", json={"code": code})
+        assert r.status_code == 200 and "Max-Age=" in r.headers["set-cookie"]
+        assert httpx.get(s.url + "/api/state", cookies=r.cookies).json()["place"] == "X0"
+        assert httpx.post(s.url + "/api/pair", json={"code": code}).status_code == 401  # once
+        fresh = re.findall(r"pairing code (\d{6})", "".join(s.lines))[-1]
+        assert fresh != code
+        page.goto(s.url + f"/login#code={fresh}")                 # the printed address
         from playwright.sync_api import expect
         expect(page.get_by_role("status")).to_have_text(re.compile("^X0"), timeout=60_000)
+        assert page.url == s.url + "/" and fresh not in page.evaluate("location.href")
         page.get_by_role("button", name="Start meal", exact=True).click()
         expect(page.get_by_role("status")).to_have_text(re.compile("^X[1-6] "), timeout=60_000)
     finally:
         s.stop()
+    kept = tmp_path / "config" / "robobk" / "panel-token"
+    assert kept.read_text().strip() == s.token and kept.stat().st_mode & 0o077 == 0
+    again = serve(tmp_path, "--host", "0.0.0.0")                 # the next run: the same token
+    try:
+        assert again.token == s.token
+    finally:
+        again.stop()
 
 
 def test_ctrl_c_ends_the_meal_with_the_drives_off(server):
@@ -160,3 +180,26 @@ def test_a_busy_port_exits_2():
                             "--http-port", str(port)], cwd=ROOT, capture_output=True, text=True,
                            timeout=120)
     assert r.returncode == 2 and "expected a free address" in r.stderr, r.stderr
+
+
+def test_more_idle_sockets_than_the_file_limit_still_let_a_stop_through(tmp_path):
+    """300 sockets that send nothing, against a server allowed 256 open files: the gate
+    closes the oldest for each new one, and a Stop posted after them is answered."""
+    s = serve(tmp_path, time_scale=2.0, nofile=256)
+    idle = []
+    try:
+        assert s.post("/api/events", {"signal": "u1"}).status_code == 200
+        host, port = s.url.rsplit("/", 1)[-1].split(":")
+        for _ in range(300):
+            try:
+                idle.append(socket.create_connection((host, int(port)), timeout=0.5))
+            except OSError:
+                pass
+        assert len(idle) >= 250
+        r = httpx.post(s.url + "/api/events", json={"signal": "u8"}, headers=s.headers("carer"),
+                       timeout=2.0)
+        assert r.status_code == 200 and r.json()["place"] == "X8"
+    finally:
+        for k in idle:
+            k.close()
+        s.stop()
