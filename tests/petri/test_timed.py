@@ -1,0 +1,198 @@
+"""Time Petri nets: the state-class graph (petri.timed) and bounded response (petri.tctl).
+
+Hand-made nets whose classes are worked out by hand, properties that hold and fail (each
+counterexample replayed with concrete clocks), and a cross-check of both against an
+exhaustive discrete-time unfolding (tests/petri/discrete_tpn.py) on random integer nets.
+"""
+
+from __future__ import annotations
+
+import random
+from fractions import Fraction as F
+
+import pytest
+
+from petri.ctlparse import CTLSyntaxError
+from petri.net import Net, Place, Transition
+from petri.tctl import check_response, holds_at, parse_timed
+from petri.timed import (TimedReplayError, from_net, replay_timed, state_class_graph,
+                         with_requests)
+from tests.petri import discrete_tpn
+
+
+def _net(places, transitions, initial):
+    return Net("n", tuple(Place(p) for p in places),
+               tuple(Transition(n, None, i, o, h) for n, i, o, h in transitions), initial)
+
+
+def _domain(c):
+    """{variable: (eft, lft)} of a class (its interval bounds, lft None for ∞)."""
+    out = {}
+    for i, v in enumerate(c.vars, 1):
+        lo, hi = c.dbm[0][i], c.dbm[i][0]
+        out[v] = (-lo, hi)
+    return out
+
+
+def test_concurrent_pair_has_the_four_classes_worked_out_by_hand():
+    # t1 [1,2] and t2 [2,3], independent.  C0: θ1 ∈ [1,2], θ2 ∈ [2,3].  t1 first (θ1 ≤ θ2)
+    # leaves θ2 − θ1 ∈ [0,2]; t2 first needs θ2 ≤ θ1, so both are 2 and θ1 − θ2 = 0.
+    net = _net(["p1", "p2", "p3", "p4"], [("t1", ["p1"], ["p3"], ()), ("t2", ["p2"], ["p4"], ())],
+               {"p1": 1, "p2": 1})
+    tpn = from_net(net, {"t1": (1, 2), "t2": (2, 3)})
+    g = state_class_graph(tpn)
+    by_m = {c.marking: c for c in g.classes}
+    assert len(g.classes) == 4 and len(g.edges) == 4
+    assert _domain(by_m[(1, 1, 0, 0)]) == {0: (1, 2), 1: (2, 3)}
+    assert by_m[(1, 1, 0, 0)].dbm[1][2] == 0          # θ1 − θ2 ≤ 0 (closure)
+    assert _domain(by_m[(0, 1, 1, 0)]) == {1: (0, 2)}
+    assert _domain(by_m[(1, 0, 0, 1)]) == {0: (0, 0)}
+    assert _domain(by_m[(0, 0, 1, 1)]) == {}
+
+
+def test_timing_prunes_a_conflict_that_the_untimed_net_resolves_both_ways():
+    # t1 [0,1] and t2 [2,3] share p: t1 must fire before t2 may, so t2 never fires.
+    net = _net(["p", "a", "b"], [("t1", ["p"], ["a"], ()), ("t2", ["p"], ["b"], ())], {"p": 1})
+    g = state_class_graph(from_net(net, {"t1": (0, 1), "t2": (2, 3)}))
+    assert g.markings == {(1, 0, 0), (0, 1, 0)}
+    assert state_class_graph(from_net(net, {"t1": (0, 2), "t2": (2, 3)})).markings == \
+        {(1, 0, 0), (0, 1, 0), (0, 0, 1)}                 # at 2 both may fire
+
+
+def test_a_persistent_transition_keeps_its_clock_and_a_re_enabled_one_restarts():
+    # a [1,1] then c [1,1] loop p3 -> p1 (re-enabling a); b [0,5] on p2 stays enabled.
+    net = _net(["p1", "p2", "p3", "q"],
+               [("a", ["p1"], ["p3"], ()), ("b", ["p2"], ["q"], ()), ("c", ["p3"], ["p1"], ())],
+               {"p1": 1, "p2": 1})
+    tpn = from_net(net, {"a": (1, 1), "b": (0, 5), "c": (1, 1)})
+    g = state_class_graph(tpn)
+    after_a = [c for c in g.classes if c.marking == (0, 1, 1, 0)]
+    # b's time left after a at 1, 3 and 5: 5 − 1, 5 − 3, 5 − 5 (a class each)
+    assert sorted(_domain(c)[1] for c in after_a) == [(0, 0), (0, 2), (0, 4)]
+    with pytest.raises(TimedReplayError, match="past its lft"):
+        replay_timed(tpn, [("a", 1), ("c", 2), ("a", 3), ("c", 4), ("a", 5), ("c", 6)])
+    assert replay_timed(tpn, [("a", 1), ("c", 2), ("b", 2), ("a", 3)])[-1] == (0, 0, 1, 1)
+
+
+def test_replay_refuses_an_early_firing_and_a_disabled_one():
+    net = _net(["p", "a"], [("t", ["p"], ["a"], ())], {"p": 1})
+    tpn = from_net(net, {"t": (2, 5)})
+    with pytest.raises(TimedReplayError, match="before its eft"):
+        replay_timed(tpn, [("t", 1)])
+    with pytest.raises(TimedReplayError, match="not enabled"):
+        replay_timed(tpn, [("t", 2), ("t", 3)])
+    with pytest.raises(TimedReplayError, match="past its lft"):
+        replay_timed(tpn, [], until=6)
+
+
+def _prop(tpn, text):
+    return parse_timed(text, tpn.places, {t.label for t in tpn.transitions} |
+                       {p[:-1] for p in tpn.places if p.endswith("?")})
+
+
+def _check_counterexample(tpn, prop, r):
+    """The counterexample replays, the wait starts where φ ∧ ¬ψ holds, ψ never holds from
+    there to the end, and the end lies beyond the bound."""
+    ms = replay_timed(tpn, r.steps, until=r.end_time)
+    val = [lambda k, n, m=m: m[tpn.place_index[n if k == "place" else n + "?"]] for m in ms]
+    assert holds_at(prop.premise, val[r.start])
+    assert not any(holds_at(prop.response, v) for v in val[r.start:])
+    assert r.end_time - r.start_time > prop.bound
+
+
+def test_bounded_response_holds_with_its_worst_case_and_fails_with_a_timed_trace():
+    net = _net(["p0", "p1", "p2"], [("go", ["p0"], ["p1"], ()), ("done", ["p1"], ["p2"], ())],
+               {"p0": 1})
+    tpn = from_net(net, {"go": (1, 4), "done": (2, 5)})
+    ok = check_response(tpn, _prop(tpn, "AG (p1 -> AF[0,5] p2)"))
+    assert ok.holds and ok.worst == 5 and ok.triggered
+    assert check_response(tpn, _prop(tpn, "AG (p0 -> AF<=9 p2)")).worst == 9
+    bad = check_response(tpn, _prop(tpn, "AG (p0 -> AF[0,8.5] p2)"))
+    assert not bad.holds and bad.steps[0][0] == "go"
+    assert bad.end_time == 9                               # the longest wait is shown
+    _check_counterexample(tpn, _prop(tpn, "AG (p0 -> AF[0,8.5] p2)"), bad)
+    never = check_response(from_net(net, {"go": (1, 4)}), _prop(tpn, "AG (p1 -> AF[0,100] p2)"))
+    assert not never.holds and never.forever            # done has no lft: time passes for ever
+
+
+def test_a_deadlock_while_waiting_is_a_violation():
+    net = _net(["p0", "p1"], [("go", ["p0"], ["p1"], ())], {"p0": 1})
+    tpn = from_net(net, {"go": (0, 1)})
+    r = check_response(tpn, _prop(tpn, "AG (p1 -> AF[0,1000] p0)"))
+    assert not r.holds and r.forever and [s for s, _ in r.steps] == ["go"]
+
+
+def test_a_preemptive_request_is_handled_within_its_latency():
+    # a state machine x -> y -> x with a stop s from each: with the request pre-emptive,
+    # "s pending -> AF[0,0.5] z" holds; without pre-emption the token may hop and restart it.
+    net = _net(["x", "y", "z"], [("xy", ["x"], ["y"], ()), ("yx", ["y"], ["x"], ()),
+                                 ("sx", ["x"], ["z"], ()), ("sy", ["y"], ["z"], ())], {"x": 1})
+    base = from_net(net, {"xy": (0, 0.4), "yx": (0, 0.4)})
+    base = type(base)(base.name, base.places, tuple(
+        t if t.name not in ("sx", "sy") else type(t)(t.name, "s", t.pre, t.post, t.inhibit,
+                                                     t.eft, t.lft) for t in base.transitions),
+        base.initial)
+    pre = with_requests(base, "s", 0.5, preemptive=True)
+    r = check_response(pre, _prop(pre, "AG (s -> AF[0,0.5] z)"))
+    assert r.holds and r.worst == F(1, 2)
+    free = with_requests(base, "s", 0.5, preemptive=False)
+    bad = check_response(free, _prop(free, "AG (s -> AF[0,0.5] z)"))
+    assert not bad.holds
+    _check_counterexample(free, _prop(free, "AG (s -> AF[0,0.5] z)"), bad)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("AG (p0 -> AF[1,5] p1)", "lower bound of 0"),
+    ("AG (p0 -> AF[0,x] p1)", "decimal number"),
+    ("AG (p9 -> AF[0,5] p1)", "unknown place or signal 'p9'"),
+    ("AF[0,5] p1", "of the form AG"),
+    ("AG (p0 -> AF[0,5] (p1 &))", "expected a place"),
+])
+def test_malformed_timed_formulas_name_what_was_expected(text, message):
+    with pytest.raises(CTLSyntaxError, match=message.replace("(", r"\(")):
+        parse_timed(text, ["p0", "p1"], [])
+
+
+def _random_tpn(rng):
+    """A random net of 3–4 places and 3–5 transitions that moves two tokens (each transition
+    one input, one output: bounded), some inhibitor arcs, integer intervals."""
+    places = [f"p{i}" for i in range(rng.randint(3, 4))]
+    ts, iv = [], {}
+    for k in range(rng.randint(3, 5)):
+        a, b = rng.choice(places), rng.choice(places)
+        inh = [rng.choice(places)] if rng.random() < 0.25 else []
+        inh = [p for p in inh if p != a]
+        ts.append((f"t{k}", [a], [b], inh))
+        lo = rng.randint(0, 2)
+        iv[f"t{k}"] = (lo, None if rng.random() < 0.15 else lo + rng.randint(0, 2))
+    init = {places[0]: 1, rng.choice(places): 1}
+    init = {p: init.get(p, 0) + (1 if p == places[0] and len(init) == 1 else 0) for p in init}
+    return from_net(_net(places, ts, init), iv), places
+
+
+def test_state_classes_and_worst_waits_agree_with_the_discrete_time_unfolding():
+    rng = random.Random(22)
+    compared = finite = failing = 0
+    for _ in range(80):
+        tpn, places = _random_tpn(rng)
+        markings, _ = discrete_tpn.explore(tpn)
+        assert state_class_graph(tpn).markings == markings
+        phi, psi = rng.sample(places, 2)
+        cap = 10
+        prop = _prop(tpn, f"AG ({phi} -> AF[0,{cap}] {psi})")
+        _, worst = discrete_tpn.explore(tpn, prop, cap)
+        r = check_response(tpn, prop)
+        assert r.holds == (worst is not None)
+        if r.holds:
+            assert r.worst == worst
+            finite += worst > 0
+            if worst > 0:                       # one below the worst fails, and replays
+                tight = _prop(tpn, f"AG ({phi} -> AF[0,{worst - 1}.5] {psi})")
+                t = check_response(tpn, tight)
+                assert not t.holds and t.end_time - t.start_time == worst
+                _check_counterexample(tpn, tight, t)
+                failing += 1
+        else:
+            _check_counterexample(tpn, prop, r)
+        compared += 1
+    assert compared == 80 and finite >= 10 and failing >= 10
