@@ -34,3 +34,27 @@ properties:
     text: 'Pause holds: after u10 in X1-X6 the robot is in X9, and nothing reaches X5 before a
       new u1.'
     formula: AG ((X1 | X2 | X3 | X4 | X5 | X6) -> AX[u10] (X9 & !E[true U[!u1] X5]))
+  # Timed properties (docs/verification.md, "Timed verification"): the net as a time Petri
+  # net, each transition's interval from the place timeouts and the control period of the
+  # configuration named under `timing`; bounds in seconds.
+  - id: T1
+    text: 'A pressed stop is obeyed within 0.1 s: from the instant a stop (u8) occurs, the
+      robot is in X8 within 0.1 s.'
+    formula: AG (u8 -> AF[0,0.1] X8)
+  - id: T2
+    text: 'The approach ends within its bound: from entering X5, the spoon reaches the
+      feeding position (X6), pauses (X9) or stops (X8) within 30.1 s.'
+    formula: AG (X5 -> AF[0,30.1] (X6 | X8 | X9))
+  - id: T3
+    text: 'The spoon never waits at the face longer than 30.1 s: X6 is left within 30.1 s.'
+    formula: AG (X6 -> AF[0,30.1] !X6)
+  - id: T4
+    text: 'Each bite is delivered, or the arm rests, within 150 s: from the start of a
+      search for food (X1), the robot is retracting (X7) or resting (X0, X8, X9, X10).'
+    formula: AG (X1 -> AF[0,150] (X7 | X0 | X8 | X9 | X10))
+  - id: T5
+    text: 'The retract ends within 20.1 s: X7 is left within 20.1 s (next bite, meal over,
+      or the stop its timeout gives).'
+    formula: AG (X7 -> AF[0,20.1] !X7)
+timing:
+  config: supervisor.yaml

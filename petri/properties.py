@@ -10,6 +10,10 @@ Schema (``robobk-properties/1``, documented in ``docs/properties-format.md``)::
         text: One state at a time
         formula: AG (X0 + X1 + X2 == 1)
         invariant: [X0, X1, X2]  # optional: these places, weight 1 each, must form a P-invariant
+      - id: T1
+        text: The spoon leaves the face within 30 s
+        formula: AG (X6 -> AF[0,30.1] !X6)   # timed (petri.tctl): tree ("timed", BoundedResponse)
+    timing: {config: supervisor.yaml}  # optional: the configuration timing the net (relative)
 
 A mistake names the file, the line, what was expected and what was found;
 formulas are parsed against the net, so an unknown place is caught at load time.
@@ -20,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from petri.ctl import CTLSyntaxError, parse
+from petri.tctl import is_timed, parse_timed
 from petri.errors import NetFileError
 from petri.yamlio import load_yaml, type_name
 
@@ -48,6 +53,7 @@ class PropertySet:
     properties: tuple = ()
     parameters: dict = field(default_factory=dict)
     description: str = ""
+    timing: dict = field(default_factory=dict)
 
 
 def load_properties(path, net) -> PropertySet:
@@ -64,11 +70,12 @@ def load_properties(path, net) -> PropertySet:
     data = doc.data
     if not isinstance(data, dict):
         raise doc.error((), "a mapping with 'format' and 'properties'", type_name(data))
-    unknown = set(data) - {"format", "net", "description", "properties", "parameters"}
+    unknown = set(data) - {"format", "net", "description", "properties", "parameters", "timing"}
     if unknown:
         k = sorted(unknown, key=str)[0]
-        raise doc.error((k,), "one of format, net, description, parameters, properties",
+        raise doc.error((k,), "one of format, net, description, parameters, properties, timing",
                         f"unknown key {k!r}")
+    timing = _timing(doc, data.get("timing"))
     if data.get("format") != FORMAT:
         raise doc.error(("format",), f"format: {FORMAT}", repr(data.get("format")))
     props = data.get("properties")
@@ -94,11 +101,14 @@ def load_properties(path, net) -> PropertySet:
         if pid in seen:
             raise doc.error(path_i + ("id",), "each property id once", f"{pid!r} repeated")
         seen.add(pid)
+        timed = is_timed(p["formula"])
         try:
-            tree = parse(p["formula"], net)
+            tree = (("timed", parse_timed(p["formula"], net.place_names, net.labels)) if timed
+                    else parse(p["formula"], net))
         except CTLSyntaxError as exc:
+            what = "a timed" if timed else "a CTL"
             raise NetFileError(doc.file, doc.where(path_i + ("formula",)),
-                               f"a CTL formula over the places and signals of net {net.name!r}",
+                               f"{what} formula over the places and signals of net {net.name!r}",
                                str(exc)) from None
         inv = p.get("invariant")
         inv = () if inv is None else inv          # "invariant:" with no value: none
@@ -111,4 +121,24 @@ def load_properties(path, net) -> PropertySet:
                                 f"unknown place {bad[0]!r}")
         out.append(Property(pid, p["text"].strip(), p["formula"], tree, tuple(inv),
                             doc.line(path_i)))
-    return PropertySet(doc.file, data.get("net"), tuple(out), dict(params), data.get("description", ""))
+    return PropertySet(doc.file, data.get("net"), tuple(out), dict(params),
+                       data.get("description", ""), timing)
+
+
+def _timing(doc, t) -> dict:
+    """``timing: {config: FILE}``: the supervisor configuration that times the net's timed
+    properties, relative to the property file (``docs/properties-format.md``)."""
+    if t is None:
+        return {}
+    if not isinstance(t, dict) or set(t) - {"config"} or not isinstance(t.get("config"), str) \
+            or not t["config"].strip():
+        raise doc.error(("timing",), "a mapping {config: FILE} naming a supervisor configuration",
+                        type_name(t) if not isinstance(t, dict) else repr(sorted(t, key=str)))
+    from pathlib import Path
+
+    base = Path(doc.file).parent if doc.file else Path(".")
+    cfg = base / t["config"]
+    if not cfg.is_file():
+        raise doc.error(("timing", "config"), "an existing supervisor configuration file",
+                        f"no file {str(cfg)!r}")
+    return {"config": str(cfg)}

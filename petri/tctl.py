@@ -188,7 +188,8 @@ def _sf_text(f, top=True) -> str:
     if op == "not":
         return "!" + _sf_text(f[1], False)
     sym = {"and": " & ", "or": " | ", "imp": " -> "}[op]
-    s = _sf_text(f[1], False) + sym + _sf_text(f[2], False)
+    left = _sf_text(f[1], top=(op != "imp" and f[1][0] == op))   # a chain a | b | c stays flat
+    s = left + sym + _sf_text(f[2], False)
     return s if top else f"({s})"
 
 

@@ -64,7 +64,7 @@ def _is_invariant(net, places) -> bool:
 
 
 def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=None,
-               progress=None) -> dict:
+               progress=None, timing_config=None) -> dict:
     """Check ``net`` and its properties.
 
     Parameters
@@ -74,6 +74,9 @@ def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=No
     max_states : int or None
     source : str, optional
         The net file, for the report.
+    timing_config : path, optional
+        The supervisor configuration timing the timed properties (default: the property
+        file's ``timing.config``; ``verification.timing``).
 
     Returns
     -------
@@ -128,7 +131,14 @@ def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=No
     rep["timings"]["structural"] = time.perf_counter() - t
     t = time.perf_counter()
     rows = []
+    from verification.timing import check_timed, timing_source
+
+    timed_rows, timed = check_timed(net, props, timing_source(props, timing_config))
+    timed_rows = {r["id"]: r for r in timed_rows}
     for p in (props.properties if props else ()):
+        if p.id in timed_rows:
+            rows.append(timed_rows[p.id])
+            continue
         t1 = time.perf_counter()
         r = check(g, p.tree)
         row = {
@@ -150,6 +160,8 @@ def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=No
             row["trace"], row["markings"], row["loop_start"], row["kind"] = [], [], None, None
         rows.append(row)
     rep["properties"] = rows
+    if timed:
+        rep["timed"] = timed
     rep["timings"]["properties"] = time.perf_counter() - t
     rep["all_hold"] = all(r["holds"] for r in rows)
     rep["timings"]["total"] = time.perf_counter() - t0

@@ -49,9 +49,41 @@ def _steps(row):
     """``(step, transition, marking after)`` triples of a property's trace."""
     ms = row.get("markings") or []
     out = [(0, "(initial)", _fmt_marking(ms[0]) if ms else "")]
+    times = row.get("times") or []
     for i, t in enumerate(row.get("trace") or []):
+        if i < len(times):
+            t = f"{t} at {times[i]:g} s"
         out.append((i + 1, t, _fmt_marking(ms[i + 1]) if i + 1 < len(ms) else ""))
     return out
+
+
+def timed_lines(rep: dict) -> list:
+    """The markdown of the timed properties: worst-case bounds, the timeouts they come from."""
+    rows = [r for r in rep["properties"] if r.get("timed")]
+    if not rows:
+        return []
+    t = rep.get("timed") or {}
+    L = ["", "## Timed properties: worst-case bounds", "",
+         f"The net as a time Petri net (state classes), timed by "
+         f"`{t.get('config') or 'the net alone'}`"
+         + (f", control period {t['period_s']:g} s" if t.get("period_s") else "") + ".", "",
+         "| id | formula | bound s | worst case s | verdict |", "|---|---|---|---|---|"]
+    for r in rows:
+        w = r["timed"]["worst_case"] if r["holds"] else f"> {r['timed']['bound_s']:g}"
+        L.append(f"| {r['id']} | `{r['formula']}` | {r['timed']['bound_s']:g} | {w} | {_verdict(r)} |")
+    if t.get("timeouts"):
+        L += ["", "| place | timeout s | signal | from | latest firing s | transitions |",
+              "|---|---|---|---|---|---|"]
+        for x in t["timeouts"]:
+            L.append(f"| {x['place']} | {x['seconds']:g} | {x['signal']} | {x['source']} | "
+                     f"{x['lft_s']:g} | {', '.join(x['transitions']) or '(none)'} |")
+    for r in rows:
+        if not r["holds"]:
+            tt = r["timed"]
+            L.append(f"\n{r['id']}: from step {tt['wait_from_step']} ({tt['wait_from_s']:g} s) "
+                     + ("time passes for ever" if tt["forever"] else f"no firing reaches the "
+                        f"response until {tt['end_s']:g} s") + ".")
+    return L
 
 
 def _verdict(row):
@@ -78,6 +110,7 @@ def render_markdown(rep: dict) -> str:
     L += ["", "## Properties", "", "| id | property | formula | verdict |", "|---|---|---|---|"]
     for r in rep["properties"]:
         L.append(f"| {r['id']} | {r['text']} | `{r['formula']}` | {_verdict(r)} |")
+    L += timed_lines(rep)
     for r in rep["properties"]:
         if r.get("trace") or not r["holds"]:
             kind = r.get("kind") or ("counterexample" if not r["holds"] else "witness")
@@ -148,8 +181,9 @@ def render_html(rep: dict, net) -> str:
                                    highlight_transitions=set(r["trace"])), engine)
         traces.append((r, _steps(r), trace_svg))
     rest = render_markdown(rep).split("## Behaviour", 1)
+    timed = [r for r in rep["properties"] if r.get("timed")]
     return render("verification", "net-report.html.j2", title=f"Verification of {rep['net']}",
-                  rep=rep, net_svg=svg(to_dot(net), engine), traces=traces,
+                  rep=rep, net_svg=svg(to_dot(net), engine), traces=traces, timed=timed,
                   rest="## Behaviour" + rest[1] if len(rest) == 2 else None)
 
 

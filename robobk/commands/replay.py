@@ -40,6 +40,12 @@ def register(subparsers) -> None:
                       help="re-run the whole simulated meal and compare its firings")
     mode.add_argument("--audit", action="store_true",
                       help="recompute P10-P13 and the safety figures from the logged trajectory")
+    mode.add_argument("--timed", action="store_true",
+                      help="check the logged firing times against the timed properties (the "
+                           "verified bounds) of the net's property file")
+    p.add_argument("--properties", metavar="FILE", default=None,
+                   help="with --timed: the property file (default: NAME.properties.yaml beside "
+                        "the net)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.set_defaults(func=run)
 
@@ -127,6 +133,26 @@ def rerun_meal(records):
     return result.supervisor.log.records
 
 
+def _timed(records, args):
+    """``robobk replay --timed``: the log's waits against the property file's timed bounds."""
+    from pathlib import Path
+
+    from verification.properties import load_properties
+    from verification.timedlog import check_log, describe
+
+    from ..errors import DataFileError
+    from ..supervisor.replay import net_for_log
+    from .verify import _default_properties
+
+    net = net_for_log(records, args.log, args.net)
+    prop_path = args.properties or (_default_properties(Path(net.source)) if net.source else None)
+    if prop_path is None:
+        raise DataFileError(None, None, "a property file beside the net, or --properties FILE",
+                            "none")
+    res = check_log(records, load_properties(prop_path, net))
+    return res["ok"] and res["checked"] > 0, {"ok": res["ok"], "mode": "timed", **res}, describe(res)
+
+
 def run(args) -> int:
     from ..supervisor.log import read_log, verify_chain
     from ..supervisor.replay import net_for_log, replay_events
@@ -185,6 +211,8 @@ def run(args) -> int:
                 "; the log has no safety summary to compare with" if res["run_summary"] is None else
                 f"; DIFFERS from the run's summary (verdict {res['run_verdict']}) in "
                 f"{', '.join(res['differences'])}")
+    elif args.timed:
+        ok, out, msg = _timed(records, args)
     else:
         net = net_for_log(records, args.log, args.net)
         res = replay_events(records, net)

@@ -32,7 +32,9 @@ def register(sub):
     p.add_argument("--config", metavar="FILE", default=None,
                    help="with --compose: the supervisor configuration whose event mapping and "
                         "emergency label bind the plant and fault nets (default "
-                        "models/supervisor.yaml)")
+                        "models/supervisor.yaml); for timed properties: the configuration whose "
+                        "timeouts and period time the net (default: the property file's "
+                        "timing.config)")
     p.add_argument("--portions", type=integer(0, L.MAX_TOKENS), metavar="K",
                    help="initial tokens of place 'bowl' (the composed model's k portions)")
     p.add_argument("--initial", metavar="PLACE=K", action="append", default=[],
@@ -121,7 +123,7 @@ def run(args) -> int:
     props = load_properties(prop_path, net) if prop_path else None
     try:
         rep = verify_net(net, props, max_states=args.max_states, source=str(path),
-                         progress=True if args.progress else None)
+                         progress=True if args.progress else None, timing_config=args.config)
     except StateSpaceLimit as exc:
         print(f"robobk verify: {args.net}: {exc}", file=sys.stderr)
         return EXIT_LIMIT
@@ -149,6 +151,17 @@ def run(args) -> int:
     return 0 if rep["all_hold"] and agree else 1
 
 
+def _print_timed(t):
+    if t["holds"]:
+        print(f"       worst case {t['worst_case']} s (bound {t['bound_s']:g} s)"
+              + ("" if t["triggered"] else "; the premise never holds without the response"))
+        return
+    steps = " ".join(f"{s['transition']}@{s['time']}" for s in t["trace"]) or "(the initial marking)"
+    wait = "for ever" if t["forever"] else f"until {t['end_s']:g} s"
+    print(f"       timed counterexample: {steps}; waits from {t['wait_from_s']:g} s {wait} "
+          f"(bound {t['bound_s']:g} s)")
+
+
 def _print_text(rep, out):
     w = print
     if rep["bounded"]:
@@ -158,7 +171,9 @@ def _print_text(rep, out):
     for r in rep["properties"]:
         mark = "holds" if r["holds"] else "FAILS"
         w(f"  {r['id']:<4} {mark:<6} {r['text'][:90]}")
-        if not r["holds"] and r.get("trace") is not None:
+        if r.get("timed"):
+            _print_timed(r["timed"])
+        elif not r["holds"] and r.get("trace") is not None:
             loop = f" (loops back to step {r['loop_start']})" if r.get("loop_start") is not None else ""
             w(f"       counterexample: {' '.join(r['trace']) or '(the initial marking)'}{loop}")
     if rep.get("cross_check"):

@@ -58,12 +58,19 @@ def test_the_reference_net_satisfies_every_property():
     assert [r["id"] for r in rep["properties"] if not r["holds"]] == []
 
 
+#: the timed properties (T1-T5) a mutant breaks as well: without u8 in X5 a stop pressed there
+#: never reaches X8 (T1); with X6 never left the spoon waits at the face for ever (T3, T4)
+TIMED_TOO = {"P2": ["T1"], "P6": ["T3", "T4"]}
+
+
 @pytest.mark.parametrize("pid", sorted(MUTANTS))
 def test_mutant_fails_exactly_its_property(pid):
     net = MUTANTS[pid]
     rep = verify_net(net, load_properties(PROPS, net))
-    failing = [r for r in rep["properties"] if not r["holds"]]
+    failing = [r for r in rep["properties"] if not r["holds"] and not r.get("timed")]
     assert [r["id"] for r in failing] == [pid]
+    assert [r["id"] for r in rep["properties"] if not r["holds"] and r.get("timed")] == \
+        TIMED_TOO.get(pid, [])
     row = failing[0]
     trace = row["trace"]
     if pid == "P6":
