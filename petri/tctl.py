@@ -55,6 +55,8 @@ _SHAPE = re.compile(r"^\s*AG\s*\((?P<phi>.+?)->\s*AF\s*(?:\[\s*(?P<lo>[^,\]]*)\s
 _NUM = re.compile(r"^[0-9]+(\.[0-9]+)?$")
 _TOK = re.compile(r"\s*(?:(?P<id>[A-Za-z_][A-Za-z0-9_.]*)|(?P<op>->|=>|&&|\|\||[!~&|()]))")
 OBS = "obs"
+MAX_TEXT = 10_000        # characters of a timed formula
+MAX_DEPTH = 100          # nesting of its state formulas
 
 
 def is_timed(text: str) -> bool:
@@ -89,6 +91,7 @@ def _state_formula(text: str, places, signals, offset: int):
         pos = m.end()
     toks.append(("end", "", offset + len(text) + 1))
     i = 0
+    depth = 0
 
     def peek():
         return toks[i]
@@ -120,13 +123,21 @@ def _state_formula(text: str, places, signals, offset: int):
         return a
 
     def unary():
+        nonlocal depth
         kind, val, col = take()
+        if val in ("!", "~", "not", "("):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise CTLSyntaxError(f"a state formula nested at most {MAX_DEPTH} deep", col)
         if val in ("!", "~", "not"):
-            return ("not", unary())
+            f = ("not", unary())
+            depth -= 1
+            return f
         if val == "(":
             f = imp()
             if take()[1] != ")":
                 raise CTLSyntaxError("expected ')'", col)
+            depth -= 1
             return f
         if kind == "id" and val not in ("and", "or", "not"):
             if val in ("true", "false"):
@@ -147,6 +158,9 @@ def _state_formula(text: str, places, signals, offset: int):
 
 def parse_timed(text: str, places, signals) -> BoundedResponse:
     """Parse ``AG (φ -> AF[0,b] ψ)``; raises CTLSyntaxError naming what was expected."""
+    if len(text) > MAX_TEXT:
+        raise CTLSyntaxError(f"a timed formula of at most {MAX_TEXT:,} characters, found "
+                             f"{len(text):,}")
     m = _SHAPE.match(text)
     if not m:
         raise CTLSyntaxError("a timed formula of the form AG (φ -> AF[0,b] ψ) or "

@@ -96,7 +96,16 @@ class TimePetriNet:
 
     def enabled(self, m, k: int) -> bool:
         t = self.transitions[k]
-        return all(m[p] >= w for p, w in t.pre) and all(m[p] < w for p, w in t.inhibit)
+        if not (all(m[p] >= w for p, w in t.pre) and all(m[p] < w for p, w in t.inhibit)):
+            return False
+        if self.capacities:                  # a full output place blocks (as petri.firing)
+            after = list(m)
+            for p, w in t.pre:
+                after[p] -= w
+            for p, w in t.post:
+                after[p] += w
+            return all(c is None or after[i] <= c for i, c in enumerate(self.capacities))
+        return True
 
     def enabled_set(self, m) -> tuple:
         return tuple(k for k in range(len(self.transitions)) if self.enabled(m, k))
@@ -109,9 +118,6 @@ class TimePetriNet:
         inter = tuple(out)
         for p, w in t.post:
             out[p] += w
-        caps = self.capacities
-        if caps and any(c is not None and out[i] > c for i, c in enumerate(caps)):
-            raise PetriError(f"firing {t.name!r} exceeds a place capacity")
         return inter, tuple(out)
 
     def persistent(self, m, inter, new, fired: int, k: int) -> bool:

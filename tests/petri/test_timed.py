@@ -147,6 +147,10 @@ def test_a_preemptive_request_is_handled_within_its_latency():
     ("AG (p9 -> AF[0,5] p1)", "unknown place or signal 'p9'"),
     ("AF[0,5] p1", "of the form AG"),
     ("AG (p0 -> AF[0,5] (p1 &))", "expected a place"),
+    ("AG (" + "!" * 3000 + "p0 -> AF[0,5] p1)", "nested at most 100 deep"),
+    ("AG (" + "(" * 400 + "p0 -> AF[0,5] p1)", "nested at most 100 deep"),
+    ("AG (p0 -> AF[0,5] p1" + " | p1" * 5000 + ")", "at most 10,000 characters"),
+    ("AG (p0 -> AF[0,1" + "0" * 30 + "] p1)", "at most 1000000 s"),
 ])
 def test_malformed_timed_formulas_name_what_was_expected(text, message):
     with pytest.raises(CTLSyntaxError, match=message.replace("(", r"\(")):
