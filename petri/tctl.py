@@ -260,17 +260,6 @@ class ResponseResult:
         }
 
 
-def _value(tpn, m):
-    idx = tpn.place_index
-
-    def value(kind, name):
-        if kind == "place":
-            return m[idx[name]]
-        i = idx.get(f"{name}?")
-        return bool(i is not None and m[i])
-    return value
-
-
 def _with_clock(cls: StateClass, name, val) -> StateClass:
     n = len(cls.vars) + 2
     d = [list(r) + [None] for r in cls.dbm] + [[None] * n]
@@ -299,7 +288,7 @@ def check_response(tpn, prop: BoundedResponse, max_classes: int = 500_000) -> Re
     phi, psi, b = prop.premise, prop.response, prop.bound
 
     def obs_update(m):
-        v = _value(tpn, m)
+        v = tpn.value(m)
         if holds_at(psi, v):
             return ("-" + OBS, None)
         if holds_at(phi, v):
@@ -359,7 +348,7 @@ def _time_counterexample(tpn, prop, path, res: ResponseResult) -> None:
     m = tpn.initial
     since = {k: 0 for k in tpn.enabled_set(m)}
     start = None
-    val = _value(tpn, m)
+    val = tpn.value(m)
     if holds_at(prop.premise, val) and not holds_at(prop.response, val):
         start = 0
     markings = [m]
@@ -369,14 +358,9 @@ def _time_counterexample(tpn, prop, path, res: ResponseResult) -> None:
             if tpn.transitions[u].lft is not None:
                 le(step, e, tpn.transitions[u].lft)
         le(since[k], step, -tpn.transitions[k].eft)
-        inter, new = tpn.fire(m, k)
-        since = {u: (e if tpn.persistent(m, inter, new, k, u) else step)
-                 for u, e in since.items() if tpn.enabled(new, u)}
-        for u in tpn.enabled_set(new):
-            since.setdefault(u, step)
-        m = new
+        m, since = tpn.step(m, k, since, step)
         markings.append(m)
-        val = _value(tpn, m)
+        val = tpn.value(m)
         if holds_at(prop.response, val):
             start = None
         elif start is None and holds_at(prop.premise, val):

@@ -123,6 +123,29 @@ class TimePetriNet:
     def persistent(self, m, inter, new, fired: int, k: int) -> bool:
         return k != fired and self.enabled(m, k) and self.enabled(inter, k) and self.enabled(new, k)
 
+    def step(self, m, k: int, since: dict, now):
+        """Fire ``k`` from ``m`` where ``since`` maps each enabled transition to when (a time, or
+        a step number) it was enabled: ``(new marking, new since)``, the persistent transitions
+        keeping theirs and the newly enabled ones getting ``now``."""
+        inter, new = self.fire(m, k)
+        out = {u: (s if self.persistent(m, inter, new, k, u) else now)
+               for u, s in since.items() if self.enabled(new, u)}
+        for u in self.enabled_set(new):
+            out.setdefault(u, now)
+        return new, out
+
+    def value(self, m):
+        """``value(kind, name)`` for :func:`petri.tctl.holds_at` at marking ``m``: a place's
+        tokens, or whether a signal's request (place ``NAME?``) is pending."""
+        idx = self.place_index
+
+        def value(kind, name):
+            if kind == "place":
+                return m[idx[name]]
+            i = idx.get(f"{name}?")
+            return bool(i is not None and m[i])
+        return value
+
     def marking_dict(self, m) -> dict:
         return {p: v for p, v in zip(self.places, m) if v}
 
@@ -400,12 +423,7 @@ def replay_timed(tpn: TimePetriNet, steps, until=None) -> list:
         if now - since[k] < t.eft:
             raise TimedReplayError(f"step {i}: {name!r} fired {fmt_time(now - since[k])} after "
                                    f"its enabling, before its eft {fmt_time(t.eft)}")
-        inter, new = tpn.fire(m, k)
-        since = {u: (s if tpn.persistent(m, inter, new, k, u) else now)
-                 for u, s in since.items() if tpn.enabled(new, u)}
-        for u in tpn.enabled_set(new):
-            since.setdefault(u, now)
-        m = new
+        m, since = tpn.step(m, k, since, now)
         out.append(m)
     if until is not None:
         advance(time_value(until), "the final delay")

@@ -17,17 +17,6 @@ from collections import deque
 from petri.tctl import holds_at
 
 
-def _value(tpn, m):
-    idx = tpn.place_index
-
-    def value(kind, name):
-        if kind == "place":
-            return m[idx[name]]
-        i = idx.get(f"{name}?")
-        return bool(i is not None and m[i])
-    return value
-
-
 def explore(tpn, prop=None, cap: int = 60):
     """``(markings, worst)``: every reachable marking, and with ``prop`` the longest wait
     from a position satisfying φ ∧ ¬ψ (first of its stretch) to the next ψ, as an int, or
@@ -42,7 +31,7 @@ def explore(tpn, prop=None, cap: int = 60):
     def obs(m, e):
         if prop is None:
             return None
-        v = _value(tpn, m)
+        v = tpn.value(m)
         if holds_at(prop.response, v):
             return None
         if e is not None:
