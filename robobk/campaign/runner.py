@@ -220,6 +220,7 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
     finished = sup.run(until, t0 + settings.max_sim_s + plant.offset, on_step=on_step)
     checker(sup)
     violations = checker.violations + (panel.violations if panel is not None else [])
+    violations += _timed_violations(plan, log.records)
     if layer is not None:
         violations += layer.violations
     # the verdict in the log itself, before its end: a rerun must reproduce it
@@ -254,6 +255,15 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
         "wall_s": round(time.perf_counter() - wall0, 4),
         **extra,
     }
+
+
+def _timed_violations(plan, records) -> list:
+    """The logged meal against the verified timed bounds (T1-T5 of the net's property file,
+    robobk.timedlog): each wait beyond its bound is a violation named by the property."""
+    from ..timedlog import check_log, load_timed_properties, violations
+
+    props = load_timed_properties(plan.net, plan.net_file)
+    return violations(check_log(records, props)) if props is not None else []
 
 
 def _last_fault_s(scenario: Scenario) -> float:

@@ -135,17 +135,14 @@ def rerun_meal(records):
 
 def _timed(records, args):
     """``robobk replay --timed``: the log's waits against the property file's timed bounds."""
-    from pathlib import Path
-
-    from verification.properties import load_properties
-    from verification.timedlog import check_log, describe
+    from petri.properties import load_properties
 
     from ..errors import DataFileError
     from ..supervisor.replay import net_for_log
-    from .verify import _default_properties
+    from ..timedlog import check_log, describe, properties_beside
 
     net = net_for_log(records, args.log, args.net)
-    prop_path = args.properties or (_default_properties(Path(net.source)) if net.source else None)
+    prop_path = args.properties or (properties_beside(net.source) if net.source else None)
     if prop_path is None:
         raise DataFileError(None, None, "a property file beside the net, or --properties FILE",
                             "none")

@@ -35,7 +35,7 @@ mutations:
 
   - id: timed-log-check-never-flags
     mechanism: the check of a logged meal against the verified bounds reports no wait beyond a bound
-    file: verification/timedlog.py
+    file: robobk/timedlog.py
     find: |
       bad.append({"from_s": start, "to_s": t, "waited_s": round(w, 6)})
     replace: |

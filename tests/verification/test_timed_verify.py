@@ -1,5 +1,5 @@
 """Timed verification of the feeding net (verification.timing) and of a logged meal
-(verification.timedlog, ``robobk replay --timed``)."""
+(robobk.timedlog, ``robobk replay --timed``)."""
 
 from __future__ import annotations
 
@@ -151,7 +151,32 @@ def test_replay_timed_measures_a_stop_from_the_plant_event(tmp_path, capsys):
     rows = {r["id"]: r for r in json.loads(capsys.readouterr().out)["properties"]}
     assert 0 <= rows["T1"]["observed_worst_s"] <= 0.02
     from robobk.supervisor import read_log
-    from verification.timedlog import positions
+    from robobk.timedlog import positions
 
     pos = positions(read_log(tmp_path / "stop.jsonl"), {"u8"})
     assert any("u8" in pend for _, _, pend in pos)             # the press was seen pending
+
+
+def test_a_campaign_scenario_reports_a_wait_beyond_a_bound_as_a_violation(tmp_path):
+    """The campaign's check (robobk.campaign.runner._timed_violations) reads the timed bounds
+    beside the scenario's net: a bound the logged meal exceeds is a violation named by it."""
+    import shutil
+
+    from robobk.campaign.runner import _timed_violations
+    from robobk.meal import plan_meal
+    from robobk.supervisor import read_log
+
+    net_file = tmp_path / "feeding.net.yaml"
+    shutil.copy(NET, net_file)
+    (tmp_path / "feeding.properties.yaml").write_text(
+        "format: robobk-properties/1\nproperties:\n"
+        "  - {id: T9, text: the spoon leaves the face within 10 s, "
+        "formula: 'AG (X6 -> AF[0,10] !X6)'}\n"
+        "  - {id: T8, text: the approach ends in 31 s, formula: 'AG (X5 -> AF[0,31] !X5)'}\n")
+    _meal(tmp_path / "m.jsonl", CONFIG)                 # the X6 timeout: 30 s at the face
+    plan = plan_meal(1, net_path=net_file)
+    found = _timed_violations(plan, read_log(tmp_path / "m.jsonl"))
+    assert [v["check"] for v in found] == ["T9"]
+    assert "beyond the verified bound of 10 s: a defect of the model or of the plant" in \
+        found[0]["message"]
+    assert _timed_violations(plan_meal(1), read_log(tmp_path / "m.jsonl")) == []   # T1-T5

@@ -1,5 +1,5 @@
 """A logged meal against the verified bounds: the timed properties of the net's property file
-checked on what happened (``robobk replay LOG --timed``; ``docs/verification.md``).
+checked on what happened (``robobk replay LOG --timed`` and every campaign scenario; ``docs/verification.md``).
 
 The log gives the positions of the run: the start record's marking, and the marking after each
 ``fire`` and ``forced`` record, at its plant time ``t``.  A signal used as an atom (``u8``: a
@@ -16,9 +16,30 @@ is reported as such; a wait still open at the end of the log counts to the end r
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from petri.tctl import holds_at
 
-__all__ = ["positions", "check_log"]
+__all__ = ["positions", "check_log", "describe", "properties_beside", "load_timed_properties",
+           "violations"]
+
+
+def properties_beside(net_file) -> Path | None:
+    """``NAME.properties.yaml`` beside ``NAME.net.yaml`` (or ``NAME.pnml``), if it exists."""
+    p = Path(net_file)
+    for suffix in (".net.yaml", ".net.yml", ".yaml", ".yml", ".pnml", ".xml"):
+        if p.name.endswith(suffix):
+            cand = p.with_name(p.name[: -len(suffix)] + ".properties.yaml")
+            return cand if cand.is_file() else None
+    return None
+
+
+def load_timed_properties(net, net_file):
+    """The property file beside ``net_file`` read against ``net``, or None when there is none."""
+    from petri.properties import load_properties
+
+    path = properties_beside(net_file) if net_file else None
+    return load_properties(path, net) if path else None
 
 
 def _time(x, default):
@@ -104,6 +125,19 @@ def check_log(records, props) -> dict:
                      "holds": not bad})
     return {"ok": all(r["holds"] for r in rows), "properties": rows,
             "positions": len(pos), "checked": len(rows)}
+
+
+def violations(res) -> list:
+    """The waits beyond a bound as campaign violations (``check`` is the property's id)."""
+    out = []
+    for r in res["properties"]:
+        for v in r["violations"]:
+            to = "the end of the log" if v["to_s"] is None else f"{v['to_s']:g} s"
+            out.append({"check": r["id"], "t": round(float(v["from_s"]), 4),
+                        "message": f"waited {v['waited_s']:g} s from {v['from_s']:g} s to {to}, "
+                                   f"beyond the verified bound of {r['bound_s']:g} s: a defect "
+                                   f"of the model or of the plant"})
+    return out
 
 
 def describe(res) -> str:
