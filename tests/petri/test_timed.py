@@ -200,3 +200,112 @@ def test_state_classes_and_worst_waits_agree_with_the_discrete_time_unfolding():
             _check_counterexample(tpn, prop, r)
         compared += 1
     assert compared == 80 and finite >= 10 and failing >= 10
+
+
+# TINA 3.7.0's own example nets and the state class graphs TINA computed for them, as shipped
+# in its distribution (nets/ifip.net and nets/ifip.aut: the example of Berthomieu & Menasche,
+# IFIP 1983, and Berthomieu & Diaz 1991; nets/abp.net and nets/abp.aut: an alternating bit
+# protocol).  Nets in TINA's .net syntax; graphs as (source, transition, target).
+TINA = {
+    "ifip": ("""tr t1 [4,9] p2*2 p1 -> p3 p5 p4
+tr t2 [0,2] p4 -> p2
+tr t3 [1,3] p5 -> p2
+tr t4 [0,2] p3 -> p3
+tr t5 [0,3] p3 -> p1
+pl p1 (1)
+pl p2 (2)""", 12, [
+        (0, "t1", 1), (1, "t2", 2), (1, "t3", 3), (1, "t4", 4), (1, "t5", 5), (2, "t3", 6),
+        (2, "t4", 7), (2, "t5", 8), (3, "t2", 6), (3, "t4", 9), (3, "t5", 10), (4, "t2", 7),
+        (4, "t3", 9), (4, "t4", 4), (4, "t5", 5), (5, "t2", 8), (5, "t3", 10), (6, "t4", 11),
+        (6, "t5", 0), (7, "t3", 11), (7, "t4", 7), (7, "t5", 8), (8, "t3", 0), (9, "t2", 11),
+        (9, "t4", 9), (9, "t5", 10), (10, "t2", 0), (11, "t4", 11), (11, "t5", 0)]),
+    "abp": ("""tr t1 [0,w[ p1  -> p2 p9
+tr t2 [5,6] p2  -> p2 p9
+tr t3 [0,1] p2 p10 -> p3
+tr t4 [0,w[ p3  -> p4 p11
+tr t5 [5,6] p4  -> p4 p11
+tr t6 [0,1] p4 p12 -> p1
+tr t7 [0,1] p5 p9 -> p6
+tr t8 [0,2] p6  -> p7 p10
+tr t9 [0,1] p7 p9 -> p6
+tr t10 [0,1] p7 p11 -> p8
+tr t11 [0,2] p8 -> p5 p12
+tr t12 [0,1] p5 p11 -> p8
+tr t13 [0,1] p9 ->
+tr t14 [0,1] p10 ->
+tr t15 [0,1] p11 ->
+tr t16 [0,1] p12 ->
+pl p1 (1)
+pl p5 (1)""", 16, [
+        (0, "t1", 1), (1, "t13", 2), (1, "t7", 3), (2, "t2", 1), (3, "t8", 4), (4, "t14", 5),
+        (4, "t3", 6), (5, "t2", 7), (6, "t4", 8), (7, "t13", 9), (7, "t9", 3), (8, "t10", 10),
+        (8, "t15", 11), (9, "t2", 7), (10, "t11", 12), (11, "t5", 8), (12, "t16", 13),
+        (12, "t6", 0), (13, "t5", 14), (14, "t12", 10), (14, "t15", 15), (15, "t5", 14)]),
+}
+
+
+def _tina_net(text):
+    """A net in the subset of TINA's .net format above (closed or ``[a,w[`` intervals)."""
+    def arcs(words):
+        out = {}
+        for w in words:
+            name, _, k = w.partition("*")
+            out[name] = out.get(name, 0) + int(k or 1)
+        return out
+
+    ts, iv, init, places = [], {}, {}, set()
+    for line in text.splitlines():
+        w = line.split()
+        if w[0] == "tr":
+            lo, hi = w[2].strip("[]").split(",")
+            arrow = w.index("->")
+            ins, outs = arcs(w[3:arrow]), arcs(w[arrow + 1:])
+            places |= set(ins) | set(outs)
+            ts.append((w[1], ins, outs, ()))
+            iv[w[1]] = (int(lo), None if hi.startswith("w") else int(hi))
+        else:
+            init[w[1]] = int(w[2].strip("()"))
+            places.add(w[1])
+    order = sorted(places, key=lambda p: int(p[1:]))
+    return from_net(_net(order, ts, init), iv)
+
+
+@pytest.mark.parametrize("name", sorted(TINA))
+def test_the_state_class_graph_is_the_one_tina_computes(name):
+    """Same number of classes and edges, and the same graph: following the same transitions
+    from the initial classes maps TINA's classes one to one onto ours (a state class graph
+    has at most one successor per transition, so this is an isomorphism test)."""
+    text, n, edges = TINA[name]
+    tpn = _tina_net(text)
+    g = state_class_graph(tpn)
+    assert (len(g.classes), len(g.edges)) == (n, len(edges))
+    names = [t.name for t in tpn.transitions]
+    ours = {(i, names[k]): j for i, k, j in g.edges}
+    theirs = {(i, t): j for i, t, j in edges}
+    assert len(ours) == len(g.edges) and len(theirs) == len(edges)    # deterministic
+    iso, todo = {0: 0}, [0]
+    while todo:
+        a = todo.pop()
+        out_t = sorted(t for (i, t) in theirs if i == a)
+        assert out_t == sorted(t for (i, t) in ours if i == iso[a])
+        for t in out_t:
+            b, b2 = theirs[(a, t)], ours[(iso[a], t)]
+            if b in iso:
+                assert iso[b] == b2
+            else:
+                assert b2 not in iso.values()
+                iso[b] = b2
+                todo.append(b)
+    assert len(iso) == n
+
+
+def test_a_self_loop_on_a_shared_place_restarts_the_other_transitions_clock():
+    # loop [0,1] takes p's token and puts it back: in M − Pre(loop) u is disabled, so u is newly
+    # enabled after each loop (the intermediate semantics, TINA's) and may be put off for ever.
+    net = _net(["p", "q"], [("loop", ["p"], ["p"], ()), ("u", ["p"], ["q"], ())], {"p": 1})
+    tpn = from_net(net, {"loop": (1, 1), "u": (2, 2)})
+    r = check_response(tpn, _prop(tpn, "AG (p -> AF[0,3] q)"))
+    assert not r.holds and [s for s, _ in r.steps] == ["loop"] * len(r.steps)
+    _check_counterexample(tpn, _prop(tpn, "AG (p -> AF[0,3] q)"), r)
+    with pytest.raises(TimedReplayError, match="past its lft"):       # without loop: u by 2
+        replay_timed(tpn, [], until=F(5, 2))
