@@ -180,3 +180,13 @@ def test_a_campaign_scenario_reports_a_wait_beyond_a_bound_as_a_violation(tmp_pa
     assert "beyond the verified bound of 10 s: a defect of the model or of the plant" in \
         found[0]["message"]
     assert _timed_violations(plan_meal(1), read_log(tmp_path / "m.jsonl")) == []   # T1-T5
+
+
+def test_replay_timed_with_a_malformed_property_file_is_bad_input(tmp_path, capsys):
+    _meal(tmp_path / "m.jsonl", CONFIG)
+    bad = tmp_path / "p.yaml"
+    bad.write_text("format: robobk-properties/1\nproperties:\n"
+                   "  - {id: T, text: t, formula: 'AG (X6 -> AF[0,x] !X6)'}\n")
+    assert main(["replay", str(tmp_path / "m.jsonl"), "--timed", "--properties", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "p.yaml, line 3: expected a timed formula" in err and "Traceback" not in err
