@@ -24,8 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from petri.ctl import CTLSyntaxError, parse
-from petri.tctl import is_timed, parse_timed
 from petri.errors import NetFileError
+from petri.tctl import is_timed, parse_timed
 from petri.yamlio import load_yaml, type_name
 
 __all__ = ["Property", "PropertySet", "load_properties"]

@@ -43,8 +43,7 @@ from fractions import Fraction
 
 from petri.ctlparse import CTLSyntaxError
 from petri.errors import PetriError, StateSpaceLimit
-from petri.timed import (StateClass, close, fmt_time, initial_class, replay_timed, successors,
-                         time_value)
+from petri.timed import StateClass, close, fmt_time, initial_class, replay_timed, successors
 
 __all__ = ["BoundedResponse", "is_timed", "parse_timed", "check_response", "ResponseResult",
            "holds_at", "signals_in", "places_in", "to_text"]
@@ -321,8 +320,7 @@ def check_response(tpn, prop: BoundedResponse, max_classes: int = 500_000) -> Re
         for k, nc in successors(tpn, c, obs_update):
             if nc not in index:
                 if len(classes) >= max_classes:
-                    raise StateSpaceLimit(f"more than {max_classes:,} state classes",
-                                          states=len(classes))
+                    raise StateSpaceLimit(max_classes, len(classes))
                 index[nc] = len(classes)
                 classes.append(nc)
                 parent.append((i, k))

@@ -374,8 +374,7 @@ def state_class_graph(tpn: TimePetriNet, max_classes: int = 200_000) -> StateCla
             j = index.get(c)
             if j is None:
                 if len(g.classes) >= max_classes:
-                    raise StateSpaceLimit(f"more than {max_classes:,} state classes",
-                                          states=len(g.classes))
+                    raise StateSpaceLimit(max_classes, len(g.classes))
                 j = index[c] = len(g.classes)
                 g.classes.append(c)
                 g.parent.append((i, k))

@@ -133,7 +133,8 @@ def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=No
     rows = []
     from verification.timing import check_timed, timing_source
 
-    timed_rows, timed = check_timed(net, props, timing_source(props, timing_config))
+    timed_rows, timed = check_timed(net, props, timing_source(props, timing_config),
+                                    max_classes=max_states or 5_000_000)
     timed_rows = {r["id"]: r for r in timed_rows}
     for p in (props.properties if props else ()):
         if p.id in timed_rows:

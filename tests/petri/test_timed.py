@@ -13,6 +13,7 @@ from fractions import Fraction as F
 import pytest
 
 from petri.ctlparse import CTLSyntaxError
+from petri.errors import StateSpaceLimit
 from petri.net import Net, Place, Transition
 from petri.tctl import check_response, holds_at, parse_timed
 from petri.timed import (TimedReplayError, from_net, replay_timed, state_class_graph,
@@ -113,6 +114,15 @@ def test_bounded_response_holds_with_its_worst_case_and_fails_with_a_timed_trace
     _check_counterexample(tpn, _prop(tpn, "AG (p0 -> AF[0,8.5] p2)"), bad)
     never = check_response(from_net(net, {"go": (1, 4)}), _prop(tpn, "AG (p1 -> AF[0,100] p2)"))
     assert not never.holds and never.forever            # done has no lft: time passes for ever
+
+
+def test_the_class_limit_ends_a_search_with_state_space_limit():
+    net = _net(["p", "q"], [("a", ["p"], ["q"], ()), ("b", ["q"], ["p"], ())], {"p": 1})
+    tpn = from_net(net, {"a": (1, 2), "b": (0, 3)})
+    with pytest.raises(StateSpaceLimit, match="limit of 2 states"):
+        state_class_graph(tpn, max_classes=2)
+    with pytest.raises(StateSpaceLimit, match="limit of 2 states"):
+        check_response(tpn, _prop(tpn, "AG (p -> AF[0,9] q)"), max_classes=2)
 
 
 def test_a_deadlock_while_waiting_is_a_violation():
