@@ -121,8 +121,8 @@ def test_the_class_limit_ends_a_search_with_state_space_limit():
     tpn = from_net(net, {"a": (1, 2), "b": (0, 3)})
     with pytest.raises(StateSpaceLimit, match="limit of 2 states"):
         state_class_graph(tpn, max_classes=2)
-    with pytest.raises(StateSpaceLimit, match="limit of 2 states"):
-        check_response(tpn, _prop(tpn, "AG (p -> AF[0,9] q)"), max_classes=2)
+    with pytest.raises(StateSpaceLimit, match="limit of 1 states"):
+        check_response(tpn, _prop(tpn, "AG (p -> AF[0,9] q)"), max_classes=1)
 
 
 def test_a_deadlock_while_waiting_is_a_violation():
