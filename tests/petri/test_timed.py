@@ -119,8 +119,9 @@ def test_bounded_response_holds_with_its_worst_case_and_fails_with_a_timed_trace
 def test_the_class_limit_ends_a_search_with_state_space_limit():
     net = _net(["p", "q"], [("a", ["p"], ["q"], ()), ("b", ["q"], ["p"], ())], {"p": 1})
     tpn = from_net(net, {"a": (1, 2), "b": (0, 3)})
-    with pytest.raises(StateSpaceLimit, match="limit of 2 states"):
-        state_class_graph(tpn, max_classes=2)
+    assert len(state_class_graph(tpn, max_classes=2).classes) == 2
+    with pytest.raises(StateSpaceLimit, match="limit of 1 states"):
+        state_class_graph(tpn, max_classes=1)
     with pytest.raises(StateSpaceLimit, match="limit of 1 states"):
         check_response(tpn, _prop(tpn, "AG (p -> AF[0,9] q)"), max_classes=1)
 
