@@ -137,8 +137,5 @@ def _timing(doc, t) -> dict:
     from pathlib import Path
 
     base = Path(doc.file).parent if doc.file else Path(".")
-    cfg = base / t["config"]
-    if not cfg.is_file():
-        raise doc.error(("timing", "config"), "an existing supervisor configuration file",
-                        f"no file {str(cfg)!r}")
-    return {"config": str(cfg)}
+    # the file is read (and a missing one refused) when a timed property is checked
+    return {"config": str(base / t["config"]), "where": doc.where(("timing", "config"))}

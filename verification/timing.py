@@ -22,6 +22,7 @@ Widening an interval only adds behaviours (a lower ``eft`` relaxes a firing cond
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 from petri.errors import NetFileError, PetriError
 from petri.tctl import check_response, to_text
@@ -37,7 +38,12 @@ def timing_source(props, override=None):
     if override:
         return str(override)
     t = getattr(props, "timing", None) or {}
-    return t.get("config")
+    cfg = t.get("config")
+    if cfg is not None and not Path(cfg).is_file():
+        raise NetFileError(getattr(props, "file", None), t.get("where"),
+                           "an existing supervisor configuration file under timing.config",
+                           f"no file {cfg!r}")
+    return cfg
 
 
 def _config(path):

@@ -320,3 +320,42 @@ def test_a_self_loop_on_a_shared_place_restarts_the_other_transitions_clock():
     _check_counterexample(tpn, _prop(tpn, "AG (p -> AF[0,3] q)"), r)
     with pytest.raises(TimedReplayError, match="past its lft"):       # without loop: u by 2
         replay_timed(tpn, [], until=F(5, 2))
+
+
+STATE_TOKENS = ["(", ")", "->", "p0", "p1", "a", "s", "!", "&", "|", "true", "x", " ", "AF[0,1]"]
+BOUNDS = ["AF[0,3] ", "AF<=0.5 ", "AF[1,2] ", "AF[0,٣] ", "AF[0," + "9" * 25 + "] ", "AF[0,", "AF<="]
+
+
+def _state_text(rng, depth):
+    """A random state formula, one time in four with a stray token put in."""
+    def gen(d):
+        if d == 0 or rng.random() < 0.3:
+            return rng.choice(["p0", "p1", "a", "true", "!p0"])
+        return f"({gen(d - 1)} {rng.choice(['&', '|', '->'])} {gen(d - 1)})"
+    text = gen(depth)
+    if rng.random() < 0.25:
+        i = rng.randrange(len(text) + 1)
+        text = text[:i] + rng.choice(STATE_TOKENS) + text[i:]
+    return text
+
+
+def test_random_timed_formulas_parse_and_check_or_are_refused_cleanly():
+    """Whatever the text, parse_timed either refuses it with CTLSyntaxError or gives a property
+    the checker answers (no other exception)."""
+    rng = random.Random(5)
+    net = _net(["p0", "p1"], [("a", ["p0"], ["p1"], ()), ("b", ["p1"], ["p0"], ())], {"p0": 1})
+    tpn = with_requests(from_net(net, {"a": (0, 2)}), "a", 0.5, preemptive=True)
+    answered = 0
+    for _ in range(2000):
+        phi, psi = (_state_text(rng, 3) for _ in range(2))
+        text = rng.choice(["AG (", "AG(", "EF (", ""]) + phi + rng.choice([" -> ", "->", " "]) + \
+            rng.choice(BOUNDS) + psi + rng.choice([")", "", "))"])
+        try:
+            prop = parse_timed(text, tpn.places, {"a", "s"})
+        except CTLSyntaxError:
+            continue
+        if "s" in prop.signals:
+            continue                                   # no request place for s in this net
+        check_response(tpn, prop)
+        answered += 1
+    assert answered >= 30

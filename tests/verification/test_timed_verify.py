@@ -16,7 +16,7 @@ from robobk.cli import main
 from robobk.plants.ideal import IdealPlant
 from robobk.supervisor import Action, JsonlLog, Supervisor, load_config
 from verification.properties import load_properties
-from verification.timing import check_timed, timed_model
+from verification.timing import check_timed, timed_model, timing_source
 
 ROOT = Path(__file__).resolve().parents[2]
 NET = ROOT / "models" / "feeding.net.yaml"
@@ -107,8 +107,9 @@ def test_a_missing_timing_configuration_is_refused(tmp_path):
     p = tmp_path / "p.yaml"
     p.write_text("format: robobk-properties/1\nproperties:\n  - id: T\n    text: t\n"
                  "    formula: AG (X6 -> AF[0,30] !X6)\ntiming:\n  config: none.yaml\n")
-    with pytest.raises(NetFileError, match="an existing supervisor configuration file"):
-        load_properties(p, load_net(NET))
+    props = load_properties(p, load_net(NET))            # read when a timed property is checked
+    with pytest.raises(NetFileError, match="line 7: expected an existing supervisor configuration"):
+        check_timed(load_net(NET), props, timing_source(props))
 
 
 def _meal(path, config_path, stop_at=None):
