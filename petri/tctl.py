@@ -260,9 +260,10 @@ class ResponseResult:
 
 
 def _with_clock(cls: StateClass, name, val) -> StateClass:
+    """``cls`` with a clock valued ``val`` (in the net's unit)."""
     n = len(cls.vars) + 2
     d = [list(r) + [None] for r in cls.dbm] + [[None] * n]
-    d[-1][-1] = Fraction(0)
+    d[-1][-1] = 0
     d[-1][0], d[0][-1] = val, -val
     d = close(d)
     return StateClass(cls.marking, cls.vars + (name,), tuple(tuple(r) for r in d))
@@ -274,10 +275,10 @@ def _slack(cls: StateClass):
     n = len(cls.vars) + 2
     d = [list(r) + [None] for r in cls.dbm] + [[None] * n]
     z = n - 1
-    d[z][z] = Fraction(0)
+    d[z][z] = 0
     for j, v in enumerate(cls.vars, 1):
         if not isinstance(v, str):
-            d[z][j] = Fraction(0)
+            d[z][j] = 0
     d = close(d)
     return d[z][o]
 
@@ -285,6 +286,7 @@ def _slack(cls: StateClass):
 def check_response(tpn, prop: BoundedResponse, max_classes: int = 500_000) -> ResponseResult:
     """Check ``prop`` on ``tpn`` (see the module's docstring); exact."""
     phi, psi, b = prop.premise, prop.response, prop.bound
+    tpn = tpn.with_unit_for(b)
 
     def obs_update(m):
         v = tpn.value(m)
@@ -297,7 +299,7 @@ def check_response(tpn, prop: BoundedResponse, max_classes: int = 500_000) -> Re
     c0 = initial_class(tpn)
     first = obs_update(c0.marking)
     if first is not None and not first[0].startswith("-"):
-        c0 = _with_clock(c0, OBS, b)
+        c0 = _with_clock(c0, OBS, tpn.units(b))
     classes, parent, index = [c0], [None], {c0: 0}
     q = deque([0])
     res = ResponseResult(True, b)
@@ -326,7 +328,7 @@ def check_response(tpn, prop: BoundedResponse, max_classes: int = 500_000) -> Re
                 parent.append((i, k))
                 q.append(index[nc])
     res.classes = len(classes)
-    res.worst = Fraction(0) if worst is None else b + worst
+    res.worst = Fraction(0) if worst is None else b + tpn.seconds(worst)
     return res
 
 

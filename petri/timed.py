@@ -17,7 +17,10 @@ constant 0; ``None`` is ∞).  Firing ``t`` from ``(M, D)`` is possible when ``D
 construction TINA uses).  The graph preserves the markings and the firing sequences of the
 net exactly and is finite for a bounded net.
 
-Times are :class:`fractions.Fraction`: a bound written ``30.02`` is exactly 3002/100.
+Times are :class:`fractions.Fraction`: a bound written ``30.02`` is exactly 3002/100.  The
+firing domains count in integer multiples of the net's time ``unit`` (1 / the least common
+multiple of every bound's denominator: 1/100 s for the feeding net), so the matrices hold
+Python ints, exact and some ten times faster than fractions.
 
 Extra *clocks* (variables that never fire and constrain nothing, shifted like the others)
 let an observer measure time along the graph (:mod:`petri.tctl`).
@@ -26,8 +29,9 @@ let an observer measure time along the graph (:mod:`petri.tctl`).
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
+from math import lcm
 
 from petri.errors import PetriError, StateSpaceLimit
 
@@ -83,12 +87,41 @@ class TimePetriNet:
     transitions: tuple
     initial: tuple
     capacities: tuple = ()
+    unit: Fraction | None = None   # the domains' time unit (default: from the bounds)
 
     def __post_init__(self):
         for t in self.transitions:
             if t.eft < 0 or (t.lft is not None and t.lft < t.eft):
                 raise PetriError(f"transition {t.name!r}: interval [{fmt_time(t.eft)}, "
                                  f"{fmt_time(t.lft)}] is not 0 <= eft <= lft")
+        if self.unit is None:
+            dens = [x.denominator for t in self.transitions for x in (t.eft, t.lft)
+                    if x is not None]
+            object.__setattr__(self, "unit", Fraction(1, lcm(1, *dens)))
+        for t in self.transitions:
+            for x in (t.eft, t.lft):
+                if x is not None and (x / self.unit).denominator != 1:
+                    raise PetriError(f"transition {t.name!r}: bound {fmt_time(x)} is not a "
+                                     f"multiple of the time unit {fmt_time(self.unit)}")
+
+    def units(self, x):
+        """A time in the domains' integer unit (None stays ∞); raises PetriError when ``x``
+        is not a multiple of the unit."""
+        if x is None:
+            return None
+        q = Fraction(x) / self.unit
+        if q.denominator != 1:
+            raise PetriError(f"time {fmt_time(x)} is not a multiple of the unit {fmt_time(self.unit)}")
+        return q.numerator
+
+    def seconds(self, u):
+        """A domain bound back in time (None stays ∞)."""
+        return None if u is None else u * self.unit
+
+    def with_unit_for(self, *times) -> "TimePetriNet":
+        """The same net with a unit that divides ``times`` as well."""
+        den = lcm(self.unit.denominator, *(Fraction(x).denominator for x in times))
+        return self if den == self.unit.denominator else replace(self, unit=Fraction(1, den))
 
     @property
     def place_index(self):
@@ -209,7 +242,8 @@ def with_requests(tpn: TimePetriNet, signal: str, latency, *, preemptive: bool) 
                               tuple(sorted(set(drop_inh))), Fraction(0), lat,
                               f"a {signal} nothing takes is rejected within {fmt_time(lat)}"))
     caps = tpn.capacities + (None,) if tpn.capacities else ()
-    return TimePetriNet(tpn.name, tpn.places + (f"{signal}?",), tuple(ts), tpn.initial + (0,), caps)
+    return TimePetriNet(tpn.name, tpn.places + (f"{signal}?",), tuple(ts), tpn.initial + (0,), caps,
+                        None)
 
 
 # ---------------------------------------------------------------- difference-bound matrices
@@ -240,7 +274,8 @@ def close(d):
 @dataclass(frozen=True)
 class StateClass:
     """A marking, the variables of its firing domain (transition indices, then clock names as
-    strings) and the canonical DBM over them (row/column 0 is the constant 0)."""
+    strings) and the canonical DBM over them (row/column 0 is the constant 0), in the net's
+    time unit (:meth:`TimePetriNet.seconds` converts a bound back)."""
 
     marking: tuple
     vars: tuple
@@ -254,11 +289,11 @@ def _static(tpn, vars_):
     n = len(vars_) + 1
     d = [[None] * n for _ in range(n)]
     for i in range(n):
-        d[i][i] = Fraction(0)
+        d[i][i] = 0
     for i, v in enumerate(vars_, 1):
         t = tpn.transitions[v]
-        d[i][0] = t.lft
-        d[0][i] = -t.eft
+        d[i][0] = tpn.units(t.lft)
+        d[0][i] = -tpn.units(t.eft)
     return d
 
 
@@ -280,7 +315,7 @@ def _fire_dbm(cls: StateClass, pos: int):
     for j, v in enumerate(cls.vars, 1):
         if j != f and not isinstance(v, str):
             if d[f][j] is None or d[f][j] > 0:
-                d[f][j] = Fraction(0)
+                d[f][j] = 0
     return close(d)
 
 
@@ -320,7 +355,7 @@ def successors(tpn: TimePetriNet, cls: StateClass, add_clock=None):
         n = len(order) + 1
         nd = [[None] * n for _ in range(n)]
         for a in range(n):
-            nd[a][a] = Fraction(0)
+            nd[a][a] = 0
         for a, (va, ia) in enumerate(order, 1):
             if ia is not None:
                 nd[a][0] = d[ia][f]
@@ -329,11 +364,11 @@ def successors(tpn: TimePetriNet, cls: StateClass, add_clock=None):
                     if ib is not None and b != a:
                         nd[a][b] = d[ia][ib]
             elif isinstance(va, str):
-                val = time_value(clock[1])
+                val = tpn.units(time_value(clock[1]))
                 nd[a][0], nd[0][a] = val, -val
             else:
                 t = tpn.transitions[va]
-                nd[a][0], nd[0][a] = t.lft, -t.eft
+                nd[a][0], nd[0][a] = tpn.units(t.lft), -tpn.units(t.eft)
         nd = close(nd)
         assert nd is not None, "a successor domain of a non-empty firing domain is not empty"
         out.append((k, _freeze(new, [v for v, _ in order], nd)))

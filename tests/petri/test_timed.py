@@ -26,13 +26,10 @@ def _net(places, transitions, initial):
                tuple(Transition(n, None, i, o, h) for n, i, o, h in transitions), initial)
 
 
-def _domain(c):
-    """{variable: (eft, lft)} of a class (its interval bounds, lft None for ∞)."""
-    out = {}
-    for i, v in enumerate(c.vars, 1):
-        lo, hi = c.dbm[0][i], c.dbm[i][0]
-        out[v] = (-lo, hi)
-    return out
+def _domain(tpn, c):
+    """{variable: (eft, lft)} of a class (its interval bounds in seconds, lft None for ∞)."""
+    return {v: (-tpn.seconds(c.dbm[0][i]), tpn.seconds(c.dbm[i][0]))
+            for i, v in enumerate(c.vars, 1)}
 
 
 def test_concurrent_pair_has_the_four_classes_worked_out_by_hand():
@@ -44,11 +41,13 @@ def test_concurrent_pair_has_the_four_classes_worked_out_by_hand():
     g = state_class_graph(tpn)
     by_m = {c.marking: c for c in g.classes}
     assert len(g.classes) == 4 and len(g.edges) == 4
-    assert _domain(by_m[(1, 1, 0, 0)]) == {0: (1, 2), 1: (2, 3)}
+    assert _domain(tpn, by_m[(1, 1, 0, 0)]) == {0: (1, 2), 1: (2, 3)}
     assert by_m[(1, 1, 0, 0)].dbm[1][2] == 0          # θ1 − θ2 ≤ 0 (closure)
-    assert _domain(by_m[(0, 1, 1, 0)]) == {1: (0, 2)}
-    assert _domain(by_m[(1, 0, 0, 1)]) == {0: (0, 0)}
-    assert _domain(by_m[(0, 0, 1, 1)]) == {}
+    half = from_net(net, {"t1": (0.5, 2), "t2": (2, 3)})  # counted in half seconds
+    assert half.unit == F(1, 2) and state_class_graph(half).classes[0].dbm[0][1] == -1
+    assert _domain(tpn, by_m[(0, 1, 1, 0)]) == {1: (0, 2)}
+    assert _domain(tpn, by_m[(1, 0, 0, 1)]) == {0: (0, 0)}
+    assert _domain(tpn, by_m[(0, 0, 1, 1)]) == {}
 
 
 def test_timing_prunes_a_conflict_that_the_untimed_net_resolves_both_ways():
@@ -69,7 +68,7 @@ def test_a_persistent_transition_keeps_its_clock_and_a_re_enabled_one_restarts()
     g = state_class_graph(tpn)
     after_a = [c for c in g.classes if c.marking == (0, 1, 1, 0)]
     # b's time left after a at 1, 3 and 5: 5 − 1, 5 − 3, 5 − 5 (a class each)
-    assert sorted(_domain(c)[1] for c in after_a) == [(0, 0), (0, 2), (0, 4)]
+    assert sorted(_domain(tpn, c)[1] for c in after_a) == [(0, 0), (0, 2), (0, 4)]
     with pytest.raises(TimedReplayError, match="past its lft"):
         replay_timed(tpn, [("a", 1), ("c", 2), ("a", 3), ("c", 4), ("a", 5), ("c", 6)])
     assert replay_timed(tpn, [("a", 1), ("c", 2), ("b", 2), ("a", 3)])[-1] == (0, 0, 1, 1)
