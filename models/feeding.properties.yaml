@@ -49,12 +49,17 @@ properties:
     text: 'The spoon never waits at the face longer than 30.1 s: X6 is left within 30.1 s.'
     formula: AG (X6 -> AF[0,30.1] !X6)
   - id: T4
-    text: 'Each bite is delivered, or the arm rests, within 150 s: from the start of a
-      search for food (X1), the robot is retracting (X7) or resting (X0, X8, X9, X10).'
-    formula: AG (X1 -> AF[0,150] (X7 | X0 | X8 | X9 | X10))
+    text: 'Each bite ends, or the arm rests, within 160 s: from the food found (X2) through
+      the scoop, the face search, the approach, the feeding and the retract, the robot is
+      searching for the next bite (X1) or resting (X0, X8, X9, X10).'
+    formula: AG (X2 -> AF[0,160] (X1 | X0 | X8 | X9 | X10))
   - id: T5
     text: 'The retract ends within 20.1 s: X7 is left within 20.1 s (next bite, meal over,
       or the stop its timeout gives).'
     formula: AG (X7 -> AF[0,20.1] !X7)
+  - id: T6
+    text: 'The search for food ends within 10.1 s: X1 is left within 10.1 s (food found,
+      none found, or a pause or stop).'
+    formula: AG (X1 -> AF[0,10.1] !X1)
 timing:
   config: supervisor.yaml

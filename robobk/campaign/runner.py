@@ -258,7 +258,7 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
 
 
 def _timed_violations(plan, records) -> list:
-    """The logged meal against the verified timed bounds (T1-T5 of the net's property file,
+    """The logged meal against the verified timed bounds (T1-T6 of the net's property file,
     robobk.timedlog): each wait beyond its bound is a violation named by the property."""
     from ..timedlog import check_log, load_timed_properties, violations
 

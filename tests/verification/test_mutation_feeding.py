@@ -58,7 +58,7 @@ def test_the_reference_net_satisfies_every_property():
     assert [r["id"] for r in rep["properties"] if not r["holds"]] == []
 
 
-#: the timed properties (T1-T5) a mutant breaks as well: without u8 in X5 a stop pressed there
+#: the timed properties (T1-T6) a mutant breaks as well: without u8 in X5 a stop pressed there
 #: never reaches X8 (T1); with X6 never left the spoon waits at the face for ever (T3, T4)
 TIMED_TOO = {"P2": ["T1"], "P6": ["T3", "T4"]}
 

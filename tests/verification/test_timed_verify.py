@@ -50,7 +50,8 @@ def test_the_worst_cases_are_the_configured_timeouts_plus_one_period(feeding):
     assert worst["T1"] == p                                  # a stop: the next control step
     assert worst["T2"] == to["X5"] + p and worst["T3"] == to["X6"] + p
     assert worst["T5"] == to["X7"] + p
-    assert worst["T4"] == sum(to[x] + p for x in ("X1", "X2", "X3", "X4", "X5", "X6"))
+    assert worst["T4"] == sum(to[x] + p for x in ("X2", "X3", "X4", "X5", "X6", "X7"))
+    assert worst["T6"] == to["X1"] + p
     assert summary["period_s"] == cfg.period_s and len(summary["timeouts"]) == 8
 
 
@@ -180,7 +181,7 @@ def test_a_campaign_scenario_reports_a_wait_beyond_a_bound_as_a_violation(tmp_pa
     assert [v["check"] for v in found] == ["T9"]
     assert "beyond the verified bound of 10 s: a defect of the model or of the plant" in \
         found[0]["message"]
-    assert _timed_violations(plan_meal(1), read_log(tmp_path / "m.jsonl")) == []   # T1-T5
+    assert _timed_violations(plan_meal(1), read_log(tmp_path / "m.jsonl")) == []   # T1-T6
 
 
 def test_replay_timed_with_a_malformed_property_file_is_bad_input(tmp_path, capsys):

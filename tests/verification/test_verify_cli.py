@@ -19,7 +19,7 @@ def test_feeding_net_verifies_and_writes_reports(tmp_path, capsys):
     rep = json.loads(capsys.readouterr().out)
     assert rep["states"] == 11
     assert [p["id"] for p in rep["properties"]] == [f"P{i}" for i in range(1, 8)] + \
-        [f"T{i}" for i in range(1, 6)]
+        [f"T{i}" for i in range(1, 7)]
     assert all(p["holds"] and isinstance(p["trace"], list) for p in rep["properties"])
     for p in rep["properties"]:
         assert set(p) >= {"id", "text", "holds", "trace"}
