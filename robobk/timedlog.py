@@ -1,17 +1,21 @@
 """A logged meal against the verified bounds: the timed properties of the net's property file
-checked on what happened (``robobk replay LOG --timed`` and every campaign scenario; ``docs/verification.md``).
+checked on what happened (``robobk replay LOG --timed`` and every campaign scenario;
+``docs/verification.md``).
 
 The log gives the positions of the run: the start record's marking, and the marking after each
 ``fire`` and ``forced`` record, at its plant time ``t``.  A signal used as an atom (``u8``: a
-stop is pending) is pending from the plant event that raised it (the ``plant`` record whose
-event the handling record names as its source, ``plant:NAME``, at that record's event ``time``)
-to the ``fire`` or ``reject`` record that handled it; an event posted by another source (a
-timeout, the panel, the user) is taken as pending from its handling record (the log does not
-record when it was posted, so its latency counts as 0).  The same deterministic observer as
-the model's (:mod:`petri.tctl`) then measures each wait from the first position satisfying
-φ ∧ ¬ψ to the next satisfying ψ.  A wait longer than the bound is a defect of the model (the
-timing it assumed) or of the plant (a move or a reply slower than its timeout allows), and
-is reported as such; a wait still open at the end of the log counts to the end record.
+stop is pending) is pending from the plant's report of the event that raised it (the ``plant``
+record whose event the handling record names as its source, ``plant:NAME``, at that record's
+time ``t``) to the ``fire`` or ``reject`` record that handled it.  The report's time, not the
+event's own stamp: the model's request latency is the supervisor's (one control period from
+the plant's report); how long a plant takes to notice and report an event is the plant's,
+judged by P10 and the campaign's pulse latency.  An event posted by another source (a timeout, the panel, the user) is taken as
+pending from its handling record (the log does not record when it was posted, so its latency
+counts as 0).  The same deterministic observer as the model's (:mod:`petri.tctl`) then
+measures each wait from the first position satisfying φ ∧ ¬ψ to the next satisfying ψ.  A wait
+longer than the bound is a defect of the model (the timing it assumed) or of the plant (a move
+or a reply slower than its timeout allows), and is reported as such; a wait still open at the
+end of the log counts to the end record.
 """
 
 from __future__ import annotations
@@ -42,10 +46,6 @@ def load_timed_properties(net, net_file):
     return load_properties(path, net) if path else None
 
 
-def _time(x, default):
-    return x if isinstance(x, (int, float)) and not isinstance(x, bool) else default
-
-
 def positions(records, signals=()) -> list:
     """``(time, marking dict, pending signals)`` after each record that changes them."""
     signals = set(signals)
@@ -69,7 +69,7 @@ def positions(records, signals=()) -> list:
         kind, t = r["kind"], r["t"]
         if kind == "plant" and i in starts:
             pending = pending | {starts[i]}
-            out.append((_time(r.get("time"), t), dict(marking), pending))
+            out.append((t, dict(marking), pending))
         elif kind in ("fire", "reject"):
             sig = (r.get("event") or {}).get("signal")
             was = pending

@@ -69,6 +69,9 @@ class CampaignResult:
             "plant": self.plant,
             "camera": self.camera,
             "violations": self.violations,
+            # the logged waits beyond a verified timed bound (robobk.timedlog), reported apart
+            "timed_exceeded": [{"scenario": r["index"], "kinds": r["kinds"], **v}
+                               for r in self.results for v in r.get("timed_exceeded", [])],
             "by_fault": self.table(),
             "missing_faults": missing_faults(self.plant, self.camera),
             "worst_stop_latency_s": max(lat) if lat else None,

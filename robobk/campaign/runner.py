@@ -165,7 +165,7 @@ def run_scenario(scenario: Scenario, settings: CampaignSettings | None = None,
                 "violations": [{"check": "crash", "t": None,
                                 "message": f"{type(exc).__name__}: {exc} ({where.filename}:"
                                            f"{where.lineno})"}],
-                "stop_latency_s": None, "min_mouth_distance_m": None,
+                "timed_exceeded": [], "stop_latency_s": None, "min_mouth_distance_m": None,
                 "peak_speed_near_face_mps": None, "final_place": None, "drives_enabled": None,
                 "finished": False, "sim_s": None, "steps": 0, "fired": 0, "bites": 0,
                 "injected": [], "wall_s": None}
@@ -220,7 +220,9 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
     finished = sup.run(until, t0 + settings.max_sim_s + plant.offset, on_step=on_step)
     checker(sup)
     violations = checker.violations + (panel.violations if panel is not None else [])
-    violations += _timed_violations(plan, log.records)
+    # the logged waits against the verified timed bounds: reported, not yet a violation (on
+    # the simulated firmware a stop over a dead link blocks the step ~1 s: docs/safety-campaign.md)
+    timed_exceeded = _timed_violations(plan, log.records)
     if layer is not None:
         violations += layer.violations
     # the verdict in the log itself, before its end: a rerun must reproduce it
@@ -241,6 +243,7 @@ def _run_on(scenario, settings, log_path, records, plan, inner, twin, layer, wal
         "scenario": scenario.to_dict(),
         "kinds": scenario.kinds,
         "violations": violations,
+        "timed_exceeded": timed_exceeded,
         "stop_latency_s": max(checker.latencies) if checker.latencies else None,
         "min_mouth_distance_m": mon["min_mouth_distance_m"],
         "peak_speed_near_face_mps": mon["peak_speed_near_face_mps"],

@@ -147,7 +147,7 @@ def test_replay_timed_passes_a_meal_within_the_bounds_and_flags_one_beyond(tmp_p
     assert "T3: BOUND EXCEEDED: waited 40" in err and "a defect of the model or of the plant" in err
 
 
-def test_replay_timed_measures_a_stop_from_the_plant_event(tmp_path, capsys):
+def test_replay_timed_measures_a_stop_from_the_plants_report(tmp_path, capsys):
     _meal(tmp_path / "stop.jsonl", CONFIG, stop_at=5.0)
     assert main(["replay", str(tmp_path / "stop.jsonl"), "--timed", "--json"]) == 0
     rows = {r["id"]: r for r in json.loads(capsys.readouterr().out)["properties"]}
