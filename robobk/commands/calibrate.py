@@ -19,6 +19,9 @@ __all__ = ["register"]
 
 
 def register(subparsers) -> None:
+    from ..argtypes import number
+    from ..vision.calibration import HANDEYE_LIMITS
+
     p = subparsers.add_parser("calibrate", help="calibrate the arm camera (intrinsics, hand-eye)",
                               description="Camera calibration into ROS camera_info YAML (docs/vision.md).")
     sub = p.add_subparsers(dest="calibrate_command", metavar="SUBCOMMAND")
@@ -34,6 +37,15 @@ def register(subparsers) -> None:
     h.add_argument("--camera-file", metavar="FILE", default=None,
                    help="the calibrated intrinsics (default models/camera.yaml)")
     h.add_argument("--method", default="tsai", choices=("tsai", "park", "horaud", "daniilidis"))
+    lo_mm, hi_mm = HANDEYE_LIMITS["spread_mm_range"]
+    lo_deg, hi_deg = HANDEYE_LIMITS["spread_deg_range"]
+    h.add_argument("--max-spread-mm", type=number(lo_mm, hi_mm), default=HANDEYE_LIMITS["spread_mm"],
+                   metavar="MM", help="refuse when the board's position spreads more than this over "
+                   f"the views ({lo_mm:g}..{hi_mm:g}; default {HANDEYE_LIMITS['spread_mm']:g})")
+    h.add_argument("--max-spread-deg", type=number(lo_deg, hi_deg),
+                   default=HANDEYE_LIMITS["spread_deg"], metavar="DEG",
+                   help="refuse when the board's orientation spreads more than this "
+                   f"({lo_deg:g}..{hi_deg:g}; default {HANDEYE_LIMITS['spread_deg']:g})")
     _board(h)
     h.set_defaults(func=run_handeye)
     p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
@@ -114,7 +126,9 @@ def run_handeye(args) -> int:
                                 repr(v)) from None
         joints.append(q)
         images.append(_read(vpath.parent / img))
-    res = calibrate_handeye(joints, images, cam, board, square, method=args.method)
+    # a failed or ill-conditioned solution raises CalibrationError (exit 2): no file written
+    res = calibrate_handeye(joints, images, cam, board, square, method=args.method,
+                            max_spread_mm=args.max_spread_mm, max_spread_deg=args.max_spread_deg)
     save_camera(cam.with_mount(res.X_3C), args.out,
                 comment=f"robobk calibrate handeye: {res.views_used} views, {res.method}, board spread "
                         f"{res.residual_mm:.2f} mm / {res.residual_deg:.2f} deg")

@@ -38,7 +38,21 @@ from ..errors import RobobkError
 from .camera import CameraModel, camera_pose
 
 __all__ = ["CalibrationError", "parse_board", "board_points", "find_corners", "render_board",
-           "calibrate_intrinsics", "calibrate_handeye", "IntrinsicsResult", "HandEyeResult"]
+           "calibrate_intrinsics", "calibrate_handeye", "IntrinsicsResult", "HandEyeResult",
+           "HANDEYE_LIMITS"]
+
+#: what a hand–eye solution must meet before it is written (``robobk calibrate handeye``
+#: takes the two spreads as options within these ranges; docs/vision.md):
+#: ``min_turn_deg`` — a motion between two views counts as informative when the forearm
+#: turns by at least this much; ``min_axis_deg`` — two informative motions must turn about
+#: axes at least this far apart (Tsai's and the other methods need two non-parallel
+#: rotation axes); ``max_mount_m`` — the camera sits on the forearm, so a mount farther than
+#: this from DH frame 3 is not a mount; ``spread_mm`` / ``spread_deg`` — the default largest
+#: spread of the board's pose in the base frame over the views (the board stays put) and
+#: their allowed ranges.
+HANDEYE_LIMITS = {"min_turn_deg": 5.0, "min_axis_deg": 15.0, "max_mount_m": 0.3,
+                  "spread_mm": 5.0, "spread_mm_range": (0.1, 50.0),
+                  "spread_deg": 2.0, "spread_deg_range": (0.05, 20.0)}
 
 
 class CalibrationError(RobobkError):
@@ -175,9 +189,63 @@ def _rot_angle_deg(R):
     return math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2))))
 
 
+def _motion_problem(Rg) -> str | None:
+    """Why the forearm's rotations over the views cannot determine a mount, or ``None``:
+    fewer than two informative motions (a turn of ``min_turn_deg`` or more) about axes at
+    least ``min_axis_deg`` apart."""
+    import cv2
+
+    turn, apart = HANDEYE_LIMITS["min_turn_deg"], HANDEYE_LIMITS["min_axis_deg"]
+    axes, largest = [], 0.0
+    for i in range(len(Rg)):
+        for j in range(i + 1, len(Rg)):
+            v = np.ravel(cv2.Rodrigues(np.asarray(Rg[i]).T @ np.asarray(Rg[j]))[0])
+            ang = math.degrees(float(np.linalg.norm(v)))
+            largest = max(largest, ang)
+            if ang >= turn:
+                axes.append(v / np.linalg.norm(v))
+    if not axes:
+        return (f"the forearm turned by at most {largest:.1f}° between views; expected turns of "
+                f"{turn:g}° or more (move joints 1, 2 and 3 between views, not only the spoon)")
+    spread = max(math.degrees(math.acos(min(1.0, abs(float(a @ b))))) for a in axes for b in axes)
+    if spread < apart:
+        return (f"the forearm turned about one axis only (its rotation axes lie within "
+                f"{spread:.1f}° of each other); expected two axes at least {apart:g}° apart "
+                f"(turn joint 1 and joints 2/3 between views)")
+    return None
+
+
+def _solution_problem(X, res_mm, res_deg, max_mm, max_deg) -> str | None:
+    """Why a solved mount is not a mount, or ``None``."""
+    R, t = X[:3, :3], X[:3, 3]
+    if not np.all(np.isfinite(X)):
+        return "OpenCV's calibrateHandEye returned a non-finite mount"
+    if np.allclose(R, np.eye(3), atol=1e-12) and np.allclose(t, 0.0, atol=1e-12):
+        return ("OpenCV's calibrateHandEye failed (it returned the zero mount: not enough "
+                "informative motions)")
+    if abs(np.linalg.det(R) - 1.0) > 1e-6 or not np.allclose(R.T @ R, np.eye(3), atol=1e-6):
+        return "OpenCV's calibrateHandEye returned a rotation that is not a rotation"
+    if float(np.linalg.norm(t)) > HANDEYE_LIMITS["max_mount_m"]:
+        return (f"the mount is {np.linalg.norm(t) * 1000:.0f} mm from the forearm's frame; "
+                f"expected at most {HANDEYE_LIMITS['max_mount_m'] * 1000:.0f} mm (the camera is "
+                f"on the forearm)")
+    if res_mm > max_mm or res_deg > max_deg:
+        return (f"the board's pose spreads by {res_mm:.2f} mm / {res_deg:.2f}° over the views; "
+                f"expected at most {max_mm:g} mm / {max_deg:g}° (wrong intrinsics, joint angles "
+                f"that are not the arm's, a board that moved, or blurred views)")
+    return None
+
+
 def calibrate_handeye(joints, images, camera: CameraModel, board, square: float, arm=None,
-                      method: str = "tsai") -> HandEyeResult:
-    """The camera's mount on the forearm (DH frame 3) from views of a fixed board."""
+                      method: str = "tsai", max_spread_mm: float | None = None,
+                      max_spread_deg: float | None = None) -> HandEyeResult:
+    """The camera's mount on the forearm (DH frame 3) from views of a fixed board.
+
+    Raises :class:`CalibrationError` (nothing to write) when the views cannot determine
+    the mount (:func:`_motion_problem`) or the solution is degenerate or inconsistent
+    (:func:`_solution_problem`: OpenCV's failure, a non-rotation, a mount off the forearm,
+    the board's spread beyond ``max_spread_mm`` / ``max_spread_deg``, by default
+    :data:`HANDEYE_LIMITS`)."""
     import cv2
 
     methods = {"tsai": cv2.CALIB_HAND_EYE_TSAI, "park": cv2.CALIB_HAND_EYE_PARK,
@@ -204,6 +272,9 @@ def calibrate_handeye(joints, images, camera: CameraModel, board, square: float,
         raise CalibrationError(f"the board was found in {len(Rg)} of {len(images)} views; "
                                f"hand–eye calibration needs at least 3 (better 10+, with rotations "
                                f"about different axes)")
+    why = _motion_problem(Rg)
+    if why is not None:
+        raise CalibrationError(f"hand–eye calibration refused: {why}; nothing written")
     R, t = cv2.calibrateHandEye(Rg, tg, Rt, tt, method=methods[method])
     X = np.eye(4)
     X[:3, :3], X[:3, 3] = R, np.ravel(t)
@@ -216,4 +287,9 @@ def calibrate_handeye(joints, images, camera: CameraModel, board, square: float,
     p = np.array([b[:3, 3] for b in boards])
     res_mm = float(np.max(np.linalg.norm(p - p.mean(0), axis=1))) * 1000
     res_deg = max(_rot_angle_deg(boards[0][:3, :3].T @ b[:3, :3]) for b in boards)
+    max_mm = HANDEYE_LIMITS["spread_mm"] if max_spread_mm is None else max_spread_mm
+    max_deg = HANDEYE_LIMITS["spread_deg"] if max_spread_deg is None else max_spread_deg
+    why = _solution_problem(X, res_mm, res_deg, max_mm, max_deg)
+    if why is not None:
+        raise CalibrationError(f"hand–eye calibration refused: {why}; nothing written")
     return HandEyeResult(X, len(Rg), method, res_mm, res_deg)

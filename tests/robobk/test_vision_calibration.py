@@ -57,34 +57,92 @@ def test_intrinsics_round_trip_through_the_command(tmp_path, true_camera, capsys
     assert cam.fx == pytest.approx(d["fx"], abs=1e-3) and cam.width == 640
 
 
-def test_handeye_recovers_the_mount(tmp_path, true_camera, capsys):
-    rng = np.random.default_rng(5)
+def _handeye_views(tmp_path, true_camera, poses, board_moves=None):
+    """Write views of a board fixed on the table, seen from ``poses`` (joint vectors), and the
+    intrinsics file; returns the command's arguments (without --out)."""
+    import yaml
+
     base = np.radians([-10.0, 60.0, -100.0, 0.0])
     X_CB0 = np.eye(4)
     X_CB0[:3, 3] = (-0.1, -0.0625, 0.3)
     X_WB = camera_pose(base, true_camera) @ X_CB0          # the board, fixed on the table
     views = []
-    while len(views) < 12:
-        q = base + rng.uniform(-0.25, 0.25, 4)
-        img = render_board(true_camera, np.linalg.inv(camera_pose(q, true_camera)) @ X_WB, BOARD, SQUARE)
+    for k, q in enumerate(poses):
+        X = X_WB.copy()
+        if board_moves is not None:
+            X[:3, 3] += board_moves(k)
+        img = render_board(true_camera, np.linalg.inv(camera_pose(q, true_camera)) @ X, BOARD, SQUARE)
         if find_corners(img, BOARD) is None:
             continue
         name = f"he{len(views):02d}.png"
         cv2.imwrite(str(tmp_path / name), img)
         views.append({"image": name, "joints_deg": [round(math.degrees(a), 6) for a in q]})
-    import yaml
     (tmp_path / "views.yaml").write_text(yaml.safe_dump(views))
     intr = tmp_path / "intrinsics.yaml"
     save_camera(true_camera.with_mount(np.eye(4)), intr)
+    return ["calibrate", "handeye", "--views", str(tmp_path / "views.yaml"), "--camera-file",
+            str(intr), "--board", "9x6", "--square", str(SQUARE)]
+
+
+def _random_poses(seed, n=14):
+    rng = np.random.default_rng(seed)
+    base = np.radians([-10.0, 60.0, -100.0, 0.0])
+    return [base + rng.uniform(-0.25, 0.25, 4) for _ in range(n)]
+
+
+def test_handeye_recovers_the_mount(tmp_path, true_camera, capsys):
+    argv = _handeye_views(tmp_path, true_camera, _random_poses(5))
     out = tmp_path / "camera.yaml"
-    code = main(["calibrate", "handeye", "--views", str(tmp_path / "views.yaml"), "--camera-file", str(intr),
-                 "--board", "9x6", "--square", str(SQUARE), "--out", str(out), "--json"])
+    code = main([*argv, "--out", str(out), "--json"])
     assert code == 0, capsys.readouterr().err
-    json.loads(capsys.readouterr().out)
+    d = json.loads(capsys.readouterr().out)
+    assert d["views_used"] >= 10
     got = load_camera(out).X_3C
     E = np.linalg.inv(true_camera.X_3C) @ got
     assert np.linalg.norm(E[:3, 3]) < 0.002
     assert math.degrees(math.acos(min(1.0, (np.trace(E[:3, :3]) - 1) / 2))) < 1.0
+
+
+def _one_axis_poses():
+    base = np.radians([-10.0, 60.0, -100.0, 0.0])
+    return [base + np.radians([d, 0, 0, 3 * k]) for k, d in enumerate((0, 5, 10, 15, 20))]
+
+
+HANDEYE_REFUSALS = {
+    # OpenCV prints "Hand-eye calibration failed!" and returns the zero mount for these
+    "the same pose every time": (lambda: [np.radians([-10.0, 60.0, -100.0, 0.0])] * 5, None, [],
+                                 ["turned by at most 0.0°"]),
+    "only joint 1 turns": (_one_axis_poses, None, [], ["about one axis only"]),
+    # a board that slides 2 mm between views: a consistent-looking mount, a large spread
+    "the board moved": (lambda: _random_poses(5), lambda k: (0.002 * k, 0.0, 0.0), [],
+                        ["the board's pose spreads by", "expected at most 5 mm"]),
+    "a tight spread limit": (lambda: _random_poses(5), None, ["--max-spread-mm", "0.1",
+                                                              "--max-spread-deg", "0.05"],
+                             ["expected at most 0.1 mm / 0.05°"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(HANDEYE_REFUSALS))
+def test_handeye_refuses_a_failed_or_ill_conditioned_solution(tmp_path, true_camera, capsys, case):
+    poses, moves, extra, fragments = HANDEYE_REFUSALS[case]
+    argv = _handeye_views(tmp_path, true_camera, poses(), moves)
+    out = tmp_path / "camera.yaml"
+    code = main([*argv, "--out", str(out), *extra])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "hand–eye calibration refused" in err and "Traceback" not in err, err
+    for f in fragments:
+        assert f in err, (f, err)
+    assert not out.exists()                         # nothing written
+
+
+def test_handeye_spread_limits_are_range_checked(tmp_path, capsys):
+    for opt, val in (("--max-spread-mm", "nan"), ("--max-spread-mm", "0"), ("--max-spread-deg", "90")):
+        code = main(["calibrate", "handeye", "--views", "v.yaml", "--board", "9x6", "--square",
+                     "0.02", "--out", str(tmp_path / "o.yaml"), opt, val])
+        assert code == 2
+        assert opt in capsys.readouterr().err
+    assert not (tmp_path / "o.yaml").exists()
 
 
 def test_bad_calibration_input_is_one_message(tmp_path, capsys):
@@ -112,3 +170,24 @@ def test_the_camera_file_mount_is_the_urdf_camera():
         plant.reset(q0=q)
         X_WC = plant.plant.EvalBodyPoseInWorld(plant.plant_context, plant.cam_body).multiply(plant.X_BC)
         assert np.allclose(camera_pose(q, cam), X_WC.GetAsMatrix4(), atol=1e-4)
+
+
+def test_a_degenerate_solution_is_named():
+    """What OpenCV may hand back when it fails (its zero mount, NaN, a non-rotation, a mount
+    off the forearm) is refused with the reason, whatever the board's spread."""
+    from robobk.vision.calibration import _solution_problem
+
+    good = np.eye(4)
+    good[:3, :3] = _rot([0.1, -0.2, 0.3])
+    good[:3, 3] = (-0.004, 0.05, 0.02)
+    assert _solution_problem(good, 0.5, 0.1, 5.0, 2.0) is None
+    nan = good.copy()
+    nan[0, 3] = np.nan
+    skew = good.copy()
+    skew[:3, :3] *= 1.1
+    far = good.copy()
+    far[:3, 3] = (0.5, 0.0, 0.0)
+    for X, words in ((np.eye(4), "zero mount"), (nan, "non-finite"), (skew, "not a rotation"),
+                     (far, "500 mm from the forearm")):
+        why = _solution_problem(X, 0.0, 0.0, 5.0, 2.0)
+        assert why is not None and words in why, (words, why)

@@ -1,0 +1,33 @@
+# Mutations of the checks on the maker's path: the hand–eye calibration's refusals
+# (docs/vision.md, "Hand–eye calibration") and the real arm's homing source (docs/build.md,
+# "Bring-up"). Each is killed by the tests it names.
+mutations:
+  - id: handeye-one-axis-accepted
+    mechanism: views whose forearm turns about one axis only go to OpenCV, which fails and returns the zero mount
+    file: robobk/vision/calibration.py
+    find: |
+      if spread < apart:
+    replace: |
+      if spread < 0:
+    kills:
+      - "tests/robobk/test_vision_calibration.py::test_handeye_refuses_a_failed_or_ill_conditioned_solution[only joint 1 turns]"
+
+  - id: handeye-zero-mount-accepted
+    mechanism: OpenCV's failure (the identity mount) is written as a mount
+    file: robobk/vision/calibration.py
+    find: |
+      if np.allclose(R, np.eye(3), atol=1e-12) and np.allclose(t, 0.0, atol=1e-12):
+    replace: |
+      if np.allclose(R, np.eye(3), atol=1e-12) and np.allclose(t, 1.0, atol=1e-12):
+    kills:
+      - "tests/robobk/test_vision_calibration.py::test_a_degenerate_solution_is_named"
+
+  - id: handeye-spread-unchecked
+    mechanism: a board that moved between views (a large spread of its pose) gives a mount that is written
+    file: robobk/vision/calibration.py
+    find: |
+      if res_mm > max_mm or res_deg > max_deg:
+    replace: |
+      if res_mm > max_mm * 1000 or res_deg > max_deg * 1000:
+    kills:
+      - "tests/robobk/test_vision_calibration.py::test_handeye_refuses_a_failed_or_ill_conditioned_solution[the board moved]"
