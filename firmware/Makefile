@@ -30,7 +30,12 @@ SIM_CC ?= gcc
 SIM_FLAGS := -std=gnu11 -O2 -g -Wall $(shell pkg-config --cflags simavr 2>/dev/null) -MMD -MP
 SIM_LIBS := $(shell pkg-config --libs simavr 2>/dev/null || echo -lsimavr) -lelf -lutil -lm
 
-.PHONY: all host-test sim size clean arduino fuzz
+.PHONY: all host-test sim size clean arduino fuzz flash
+# the Uno's USB serial port and its bootloader (Optiboot: 115200 baud; an old Uno or a Nano
+# clone with the old bootloader: AVRDUDE_BAUD=57600)
+PORT ?=
+AVRDUDE ?= avrdude
+AVRDUDE_BAUD ?= 115200
 all: $(BUILD)/robobk.hex size
 
 $(BUILD)/avr/%.o: $(SRC)/%.cpp | $(BUILD)/avr
@@ -43,6 +48,12 @@ $(BUILD)/robobk.elf: $(AVR_OBJS)
 	$(AVR_CXX) $(AVR_LDFLAGS) $^ -o $@ -lm
 $(BUILD)/robobk.hex: $(BUILD)/robobk.elf
 	$(AVR_OBJCOPY) -O ihex -R .eeprom $< $@
+# `make -C firmware flash PORT=/dev/ttyACM0`: build and write the image with the Arduino
+# bootloader (the EEPROM, where robobk doctor stores the home positions, is kept)
+flash: $(BUILD)/robobk.hex
+	@test -n "$(PORT)" || { echo "flash: expected PORT=/dev/ttyACM0 (the Uno's port), found none" >&2; exit 2; }
+	@command -v $(AVRDUDE) >/dev/null || { echo "flash: expected avrdude on PATH (apt-get install avrdude; scripts/system-packages.txt), found none" >&2; exit 2; }
+	$(AVRDUDE) -p m328p -c arduino -P $(PORT) -b $(AVRDUDE_BAUD) -D -U flash:w:$<:i
 size: $(BUILD)/robobk.elf
 	@$(AVR_SIZE) -C --mcu=$(MCU) $< 2>/dev/null || $(AVR_SIZE) $<
 

@@ -13,6 +13,10 @@ Every time limit (place timeouts, homing and parking, the run's own limit) is me
 the plant's clock: simulated time under simavr (the firmware runs in lockstep with the
 host, so a loaded host slows the meal instead of failing it), wall time on the arm.
 
+Progress: one line on stderr per state change of the net and per bite delivered (``--quiet``:
+none).  Every run keeps its JSONL log, ``summary.json`` and ``summary.html`` under ``--out``
+(default ``runs/run-<time>``; results already there are never overwritten).
+
 Exit status: 0 every requested bite was delivered and the net ended at home (X0) with no
 safety property violated; 1 otherwise (the summary's ``why`` names each place that timed
 out and each fault); 2 bad input (a missing or busy port, a bad file).
@@ -37,7 +41,8 @@ def register(subparsers) -> None:
                         "or 'sim' for the firmware in simavr")
     p.add_argument("--bites", type=integer(0, 1000), default=1, help="bites to deliver (default 1)")
     p.add_argument("--hardware", metavar="FILE", default=None,
-                   help="SerialPlant options (YAML; see firmware/hardware.example.yaml)")
+                   help="the hardware file robobk doctor wrote (required on a real port: the "
+                        "home positions it measured; firmware/hardware.example.yaml)")
     p.add_argument("--scenario", metavar="FILE", default=None,
                    help="scenario file (default models/scenario.yaml)")
     p.add_argument("--config", metavar="FILE", default=None,
@@ -58,9 +63,57 @@ def register(subparsers) -> None:
     p.add_argument("--timeout-scale", type=number(0.1, 100), default=1.0, metavar="F",
                    help="multiply every place timeout by F (real hardware with a slow "
                         "camera or host; not needed under simavr; default 1)")
-    p.add_argument("--log", metavar="FILE", default=None, help="write the JSONL log here")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="write log.jsonl, summary.json and summary.html here (default "
+                        "runs/run-<time>; a directory with a run's results is refused)")
+    p.add_argument("--log", metavar="FILE", default=None,
+                   help="write the JSONL log here instead of DIR/log.jsonl")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress lines (each state change and bite, on stderr)")
     p.set_defaults(func=run)
+
+
+def _out_dir(args):
+    """``(out, log path)``: ``--out`` or a new ``runs/run-<time>`` (a second run in the same
+    second gets ``-2``, ``-3``...); an existing run's results are never overwritten."""
+    from pathlib import Path
+
+    from ..errors import RobobkError
+    from ..supervisor import JsonlLog
+
+    if args.out:
+        out = Path(args.out)
+    else:
+        base = Path("runs") / time.strftime("run-%Y%m%d-%H%M%S")
+        out, k = base, 1
+        while out.exists():
+            k += 1
+            out = base.with_name(f"{base.name}-{k}")
+    log_path = Path(args.log) if args.log else out / "log.jsonl"
+    JsonlLog.check_path(log_path)          # a directory or an existing log: before the port
+    for name in ("summary.json", "summary.html", "log.jsonl"):
+        if (out / name).exists():
+            raise RobobkError(f"--out {out}: expected a directory without a run's results, "
+                              f"found {out / name} (choose a new --out)")
+    from ..config.paths import check_writable
+    check_writable(log_path, "--log" if args.log else "--out")
+    return out, log_path
+
+
+def _progress(stream):
+    """One line per state change and per bite delivered: ``t=  12.3 s  X2  bites 0/1``."""
+    seen = {"place": None, "bites": -1}
+
+    def show(sup, meal):
+        if sup.place == seen["place"] and meal.bites_delivered == seen["bites"]:
+            return
+        seen["place"], seen["bites"] = sup.place, meal.bites_delivered
+        stream.write(f"t={sup.now():7.2f} s  place {sup.place:<4} "
+                     f"bites {meal.bites_delivered}/{meal.bites}\n")
+        stream.flush()
+
+    return show
 
 
 def run_limit(args) -> float:
@@ -92,7 +145,7 @@ def run(args) -> int:
     from ..meal import assemble, meal_ended, outcome, plan_meal
     from ..plants.serial import SerialPlant
     from ..sim.person import load_person
-    from ..supervisor import JsonlLog, MemoryLog
+    from ..supervisor import JsonlLog
 
     if args.bites < 1:
         raise RobobkError(f"--bites: expected a positive integer, found {args.bites}")
@@ -104,11 +157,11 @@ def run(args) -> int:
     plan = plan_meal(args.bites, args.scenario, None, args.config, firmware=True,
                      timeout_scale=args.timeout_scale)
     poses, sc = plan.poses, plan.scenario
-    if args.log:
-        JsonlLog.check_path(args.log)          # a directory or an existing log: before the port
-        from ..config.paths import check_writable
-        check_writable(args.log, "--log")
-    opts = load_options(args.hardware, poses["home"] if args.port == "sim" else None)
+    out, log_path = _out_dir(args)
+    # a real arm homes to what doctor measured and stored, never to defaults: the file is
+    # required here, and the board's EEPROM must agree once the port is open
+    opts = load_options(args.hardware, poses["home"] if args.port == "sim" else None,
+                        measured=args.port != "sim")
     if args.camera and args.no_camera:
         raise RobobkError("--camera and --no-camera: expected one of them, found both")
     from ..vision.camera import load_camera
@@ -128,6 +181,8 @@ def run(args) -> int:
     if person is not None and args.person is not None:
         check_person_script(plan.net, person, args.person)
     _dry_assemble(plan)                    # bindings, actions, the supervisor: before the port
+    quiet = args.quiet                     # progress goes to stderr: --json's stdout stays one object
+    say = None if quiet else (lambda line: print(line, file=sys.stderr, flush=True))
     source = None
     if args.camera:
         from ..vision.sources import open_source
@@ -154,7 +209,11 @@ def run(args) -> int:
             perception = CameraPerception(Vision(camera_model, vparams, arm),
                                           bowl_W=getattr(twin, "bowl_W", None), arm=arm)
         # every file and option has been read and checked: now the port is opened
-        plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin)
+        if say is not None:
+            say(f"robobk run: opening {args.port}, homing every joint (up to "
+                f"{opts.home_timeout_s:g} s), then the meal; log and report in {out}")
+        plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin,
+                            require_stored_home=real_arm)
     except BaseException:
         if source is not None:
             source.close()
@@ -163,7 +222,8 @@ def run(args) -> int:
         from ..vision.sources import ExternalCamera
         plant = ExternalCamera(plant, source, vparams.stale_s)
     try:
-        log = JsonlLog(args.log) if args.log else MemoryLog()
+        out.mkdir(parents=True, exist_ok=True)
+        log = JsonlLog(str(log_path))
         a = assemble(plan, plant, log, {"port": args.port, "bites": args.bites,
                                         "twin": twin is not None, "camera": args.camera or
                                         ("simulated sensor" if args.no_camera else "twin")},
@@ -177,7 +237,12 @@ def run(args) -> int:
         limit = run_limit(args)
         wall0 = time.monotonic()
         sup.post("u1", source="user", data={"note": f"robobk run --port {args.port}"})
-        finished = sup.run(until, sup.now() + limit)
+        if say is not None:
+            say(f"homed; the meal starts ({args.bites} bite{'s' if args.bites > 1 else ''}, "
+                f"at most {limit:g} s)")
+        show = None if quiet else _progress(sys.stderr)
+        finished = sup.run(until, sup.now() + limit,
+                           on_step=None if show is None else (lambda s: show(s, meal)))
         if recorder is not None:
             recorder.finish(sup.now())
         sup.close()
@@ -203,8 +268,19 @@ def run(args) -> int:
         verdict = outcome(a, summary.get("violations", ()))
         summary["ok"], summary["why"] = verdict["ok"], verdict["why"] + (
             "" if finished else f"; the run's limit of {limit:g} s of plant time passed")
+        summary["safety_verdict"] = ("unjudged (no twin)" if twin is None else
+                                     "fail" if summary["violations"] else "pass")
+        summary["log"], summary["html"] = str(log_path), str(out / "summary.html")
     finally:
         plant.close()
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n",
+                                      encoding="utf-8")
+    from types import SimpleNamespace
+
+    from ..sim.report import write_html
+    write_html(out / "summary.html", SimpleNamespace(
+        plant=twin if twin is not None else plant, supervisor=sup, timeline=a.trail, meal=meal),
+        summary, heading=f"Meal on {args.port}")
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:
@@ -213,6 +289,7 @@ def run(args) -> int:
               f"final place {summary['final_place']}, {summary['plant_time_s']} s of plant "
               f"time in {summary['wall_time_s']} s")
         print(f"  {'ok' if summary['ok'] else 'FAILED'}: {summary['why']}")
+        print(f"  log {summary['log']}, report {summary['html']}")
     ok = summary["ok"] and summary["finished"]
     sys.stdout.flush()
     return 0 if ok else 1

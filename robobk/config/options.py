@@ -8,7 +8,7 @@ True
 from __future__ import annotations
 
 __all__ = ["load_options", "simulated_switches", "park_problem", "SWITCH_MARGIN_DEG",
-           "SIM_FIXED_KEYS"]
+           "SIM_FIXED_KEYS", "MEASURED_KEYS"]
 
 SWITCH_MARGIN_DEG = 40.0   # simulated switches sit this far beyond the lower joint limits
 #: keys the simulated arm's switches fix (``--port sim``): a hardware file that sets one is
@@ -42,8 +42,17 @@ def park_problem(park_steps, arm=None):
     return None
 
 
-def load_options(path, sim_home_q=None, arm=None):
+#: keys a hardware file for a real arm must set itself (``robobk run --port P``): what
+#: ``robobk doctor`` measured on that arm, never a default
+MEASURED_KEYS = ("home_steps", "park_steps")
+
+
+def load_options(path, sim_home_q=None, arm=None, measured: bool = False):
     """SerialPlant options from ``path`` (YAML; the defaults when ``None``).
+
+    With ``measured`` (a run on a real arm) the file must exist and set every key of
+    :data:`MEASURED_KEYS` (the home positions doctor measured, and the pose to park in):
+    the defaults would home the arm to positions nobody measured.
 
     With ``sim_home_q`` (the pose the simulated arm powers up in) the simulated limit
     switches are placed as :func:`simulated_switches` says; a file that sets one of
@@ -58,11 +67,16 @@ def load_options(path, sim_home_q=None, arm=None):
     DataFileError
         Naming the file, the line and the key.
     """
-    from ..errors import DataFileError
+    from ..errors import DataFileError, RobobkError
     from ..plants.serial import SerialPlantOptions
     from .schema import load_data_yaml, load_dataclass
 
     given = {}
+    if measured and not path:
+        raise RobobkError(
+            "--hardware: expected the hardware file robobk doctor --port PORT wrote for this arm "
+            "(hardware.yaml: the home positions it measured and stored in the board's EEPROM), "
+            "found none; a real arm is never homed with default positions")
     if path:
         doc = load_data_yaml(path)
         opts = load_dataclass(SerialPlantOptions, doc)
@@ -89,6 +103,11 @@ def load_options(path, sim_home_q=None, arm=None):
         bad = park_problem(opts.park_steps, arm)
         if bad is not None:
             fail(("park_steps", bad[0]), bad[1], bad[2])
+        for key in MEASURED_KEYS if measured else ():
+            if given.get(key) is None:
+                raise DataFileError(doc.file, None, f"{key} (measured by robobk doctor --port "
+                                    "PORT, which writes this file) for a run on a real arm",
+                                    "none" if key not in given else "null")
     else:
         opts = SerialPlantOptions()
     if sim_home_q is None:

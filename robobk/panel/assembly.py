@@ -99,18 +99,22 @@ def assemble(plant: str = "drake", bites: int = 3, port: str | None = None, scen
         from ..vision.perception import CameraPerception
 
         external = plant == "serial" and camera_source is not None
+        if plant == "serial":
+            from ..config.options import load_options
+
+            # a real arm homes to what doctor measured and stored (robobk run does the same)
+            opts = load_options(hardware, poses["home"] if port == "sim" else None,
+                                measured=port != "sim")
         drake = DrakePlant(plan.scenario, script, DrakePlantOptions(camera=camera and not external),
                            q0=poses["home"], limits=plan.limits)
         if plant == "drake":
             p, mode, page_camera = drake, "sim", camera_source
         else:
-            from ..config.options import load_options
             from ..plants.serial import SerialPlant
 
-            opts = load_options(hardware, poses["home"] if port == "sim" else None)
             twin = drake
             try:
-                p = SerialPlant(port, options=opts, twin=twin)
+                p = SerialPlant(port, options=opts, twin=twin, require_stored_home=port != "sim")
             except BaseException:
                 twin.close()
                 raise

@@ -17,13 +17,23 @@ __all__ = ["write_html", "figures"]
 
 
 def figures(result) -> dict[str, str]:
-    """The three plots as base64 PNGs, by name."""
+    """The three plots as base64 PNGs, by name.  A plant without a trace and a safety monitor
+    (``robobk run`` without its twin) gives the timeline only."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    tr = np.array(result.plant.trace) if result.plant.trace else np.zeros((0, 7))
+    trace = getattr(result.plant, "trace", None)
+    monitor = getattr(result.plant, "monitor", None)
+    out = {}
+    if trace is not None and monitor is not None:
+        out.update(_motion_figures(plt, np.array(trace) if trace else np.zeros((0, 7)), monitor))
+    out["timeline"] = _timeline_figure(plt, result)
+    return out
+
+
+def _motion_figures(plt, tr, monitor) -> dict[str, str]:
     out = {}
     fig, ax = plt.subplots(figsize=(8, 3.2))
     for j in range(4):
@@ -36,7 +46,7 @@ def figures(result) -> dict[str, str]:
     ax.grid(alpha=0.3)
     out["joints"] = png_base64(fig)
     fig, ax = plt.subplots(figsize=(8, 3.2))
-    lim = result.plant.monitor.limits
+    lim = monitor.limits
     if len(tr):
         ax.scatter(tr[:, 6], tr[:, 5], s=3, alpha=0.5)
     ax.axvline(lim.near_face_m, color="k", lw=0.8, ls="--", label=f"{lim.near_face_m} m")
@@ -49,6 +59,10 @@ def figures(result) -> dict[str, str]:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     out["speed"] = png_base64(fig)
+    return out
+
+
+def _timeline_figure(plt, result) -> str:
     fig, ax = plt.subplots(figsize=(8, 2.8))
     places = list(result.supervisor.net.place_names)
     tl = result.timeline + [(result.supervisor.now(), result.timeline[-1][1])]
@@ -60,8 +74,7 @@ def figures(result) -> dict[str, str]:
     ax.set_xlabel("simulated time (s)")
     ax.set_title("state of the net", fontsize=9)
     ax.grid(alpha=0.3)
-    out["timeline"] = png_base64(fig)
-    return out
+    return png_base64(fig)
 
 
 def camera_frames(result) -> list[tuple[str, str]]:
@@ -78,10 +91,11 @@ def camera_frames(result) -> list[tuple[str, str]]:
     return out
 
 
-def write_html(path, result, summary: dict) -> None:
-    """Write the report to ``path``."""
+def write_html(path, result, summary: dict, heading: str = "Simulated meal") -> None:
+    """Write the report to ``path`` (``heading``: "Simulated meal", or "Meal on PORT" for
+    ``robobk run``)."""
     verdict = summary.get("safety_verdict", "?")
-    doc = render("robobk", "meal.html.j2", title="RoboBK simulated meal",
+    doc = render("robobk", "meal.html.j2", title=f"RoboBK: {heading.lower()}", heading=heading,
                  verdict=verdict, trail=summary.get("trail", []), figures=figures(result),
                  camera=camera_frames(result),
                  rows=[(k, json.dumps(v)) for k, v in summary.items() if k != "trail"])

@@ -21,6 +21,27 @@ def test_make_builds_and_fits_the_uno():
     static_ram = sec.get("data", 0) + sec.get("bss", 0)
     assert flash < FLASH
     assert static_ram < RAM - 512, "leave at least 512 bytes of stack"
+    # firmware/README.md states what avr-size says, so it cannot go stale
+    readme = (FIRMWARE_DIR / "README.md").read_text()
+    m = re.search(r"\*\*(\d+) B flash of\s+32768 \(([\d.]+) %\), (\d+) B static RAM of 2048\*\*", readme)
+    assert m, "firmware/README.md: expected '**N B flash of 32768 (P %), M B static RAM of 2048**'"
+    assert (int(m[1]), float(m[2]), int(m[3])) == (flash, round(100 * flash / 32768, 1), static_ram), (
+        f"firmware/README.md says {m[0]}; avr-size: {flash} B flash, {static_ram} B static RAM")
+
+
+def test_make_flash_writes_the_image_with_avrdude(monkeypatch):
+    """``make -C firmware flash PORT=...`` runs avrdude on the bootloader, keeping the EEPROM
+    (``-D``); without PORT it refuses (exit 2) before running anything."""
+    build_firmware("all")
+    monkeypatch.setenv("AVRDUDE", "echo avrdude")
+    monkeypatch.delenv("PORT", raising=False)
+    r = run_make("flash")
+    assert r.returncode != 0 and "expected PORT=/dev/ttyACM0" in r.stderr, r
+    monkeypatch.setenv("PORT", "/dev/ttyROBOBK-UNO")
+    r = run_make("flash")
+    assert r.returncode == 0, r.stderr
+    assert ("avrdude -p m328p -c arduino -P /dev/ttyROBOBK-UNO -b 115200 -D "
+            "-U flash:w:build/robobk.hex:i") in r.stdout, r.stdout
 
 
 def test_sketch_opens_in_the_arduino_ide():

@@ -15,11 +15,20 @@ from robobk.cli import main
 
 
 def test_feeding_cycle_on_the_simulated_firmware(capsys, tmp_path):
-    log = tmp_path / "run.jsonl"
-    rc = main(["run", "--port", "sim", "--bites", "1", "--json", "--log", str(log)])
+    run_dir = tmp_path / "run"
+    log = run_dir / "log.jsonl"
+    rc = main(["run", "--port", "sim", "--bites", "1", "--json", "--out", str(run_dir)])
     cap = capsys.readouterr()
     assert cap.out, (rc, cap.err)             # rc 2: the run could not start; say why
     out = json.loads(cap.out)
+    # progress as it goes: one line per state change on stderr, the log and the report kept
+    places = [line.split("place ")[1].split()[0] for line in cap.err.splitlines()
+              if line.startswith("t=")]
+    assert places == out["trail"], cap.err
+    assert "bites 1/1" in cap.err.splitlines()[-1]
+    assert out["log"] == str(log) and out["html"] == str(run_dir / "summary.html")
+    assert json.loads((run_dir / "summary.json").read_text())["trail"] == out["trail"]
+    assert "Meal on sim" in (run_dir / "summary.html").read_text()
     records = [json.loads(line) for line in log.read_text().splitlines()]
     faults = [(round(r["t"], 2), r["name"], r["data"]) for r in records
               if r["kind"] == "plant" and not r["name"].startswith("move_")]
@@ -48,7 +57,7 @@ def test_the_twin_person_presses_the_firmware_abort_pin(capsys, tmp_path):
     """The scripted person's e-stop drives A0: the firmware halts itself, the net goes to X8."""
     log = tmp_path / "run.jsonl"
     rc = main(["run", "--port", "sim", "--bites", "1", "--person", "estop", "--json",
-               "--log", str(log)])
+               "--log", str(log), "--out", str(tmp_path / "run"), "--quiet"])
     cap = capsys.readouterr()
     assert cap.out, (rc, cap.err)
     out = json.loads(cap.out)
@@ -59,3 +68,5 @@ def test_the_twin_person_presses_the_firmware_abort_pin(capsys, tmp_path):
     records = [json.loads(line) for line in log.read_text().splitlines()]
     presses = [r for r in records if r["kind"] == "plant" and r["name"] == "estop_pressed"]
     assert [p["data"] for p in presses] == [{"source": "pin"}]
+    assert "t=" not in cap.err                          # --quiet: no progress lines
+    assert (tmp_path / "run" / "summary.html").is_file() and not (tmp_path / "run" / "log.jsonl").exists()

@@ -78,11 +78,35 @@ RUN_CASES = {
         ["hardware.yaml, line 1 (park_steps.0)", "J1 -180..180 deg", "J1 at 300.0 deg (4000 steps)"]),
     "no homing": (lambda d: ["--hardware", _write(d, "hardware.yaml", "home_on_start: false\n")],
                   ["(home_on_start)", "expected true", "found false"]),
-    "NaN camera mount": (lambda d: ["--camera-file", str(_camera_with_nan_mount(d))],
+    "NaN camera mount": (lambda d: ["--camera-file", str(_camera_with_nan_mount(d)),
+                                    "--hardware", _measured(d)],
                          ["camera.yaml", "(key 'mount')", "finite numbers"]),
+    # a real arm homes to what doctor measured, never to defaults (docs/build.md, "Bring-up")
+    "no hardware file on a real port": (
+        lambda d: [], ["--hardware: expected the hardware file robobk doctor --port PORT wrote",
+                       "found none"]),
+    "a hardware file without the measured home positions": (
+        lambda d: ["--hardware", _write(d, "hardware.yaml", "park_steps: [0, 0, 0, 0]\n")],
+        ["hardware.yaml: expected home_steps (measured by robobk doctor", "found none"]),
+    "results already in --out": (
+        lambda d: ["--out", _with_results(d), "--hardware", _measured(d)],
+        ["expected a directory without a run's results", "summary.json"]),
     "unwritable log": (lambda d: ["--log", "/proc/1/robobk-run.log"],
                        ["--log /proc/1/robobk-run.log: expected a writable place"]),
 }
+
+
+def _with_results(d):
+    """A directory holding an earlier run's summary (and no log)."""
+    (d / "old").mkdir()
+    (d / "old" / "summary.json").write_text("{}")
+    return str(d / "old")
+
+
+def _measured(d):
+    from tests.measured import measured_hardware_file
+
+    return measured_hardware_file(d)
 
 
 def _write(d, name, text):
@@ -133,3 +157,20 @@ def test_doctor_checks_every_file_before_the_port_is_opened(tmp_path, capsys, mo
         assert f in err, (f, err)
     assert rec.OPENED == [] and bytes(rec.WRITTEN) == b""
     assert not (tmp_path / "hw-out.yaml").exists()
+
+
+def test_each_run_gets_a_directory_of_its_own(tmp_path, monkeypatch):
+    """Two runs in the same second never share (or overwrite) a results directory."""
+    import argparse
+    import time
+
+    from robobk.commands.run import _out_dir
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(time, "strftime", lambda fmt, *a: fmt.replace("%Y%m%d-%H%M%S", "20260101-120000"))
+    args = argparse.Namespace(out=None, log=None)
+    first, log1 = _out_dir(args)
+    assert first == tmp_path.joinpath("runs", "run-20260101-120000").relative_to(tmp_path)
+    first.mkdir(parents=True)
+    second, log2 = _out_dir(args)
+    assert second.name == "run-20260101-120000-2" and log2 == second / "log.jsonl"

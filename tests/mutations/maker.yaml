@@ -31,3 +31,23 @@ mutations:
       if res_mm > max_mm * 1000 or res_deg > max_deg * 1000:
     kills:
       - "tests/robobk/test_vision_calibration.py::test_handeye_refuses_a_failed_or_ill_conditioned_solution[the board moved]"
+
+  - id: real-arm-homes-to-defaults
+    mechanism: robobk run on a real port without the hardware file doctor wrote homes to zero offsets, overriding what the EEPROM holds
+    file: robobk/config/options.py
+    find: |
+      if measured and not path:
+    replace: |
+      if measured and not path and False:
+    kills:
+      - "tests/firmware/test_fw_prerun_checks.py::test_run_checks_every_file_before_the_port_is_opened[no hardware file on a real port]"
+
+  - id: stored-home-not-compared
+    mechanism: a hardware file whose home positions disagree with the board's EEPROM is used (the arm believes wrong angles after homing)
+    file: robobk/plants/serial.py
+    find: |
+      if held != want:
+    replace: |
+      if held != want and False:
+    kills:
+      - "tests/firmware/test_fw_stored_home.py::test_the_plant_starts_when_the_board_and_the_file_agree"

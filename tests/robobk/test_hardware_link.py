@@ -121,8 +121,11 @@ def test_socket_url_with_a_peer_that_answers():
     srv.close()
 
 
-def test_cli_run_reports_a_missing_port(capsys):
-    rc = cli_main(["run", "--port", "/dev/ttyROBOBK-nope", "--no-twin"])
+def test_cli_run_reports_a_missing_port(capsys, tmp_path):
+    from tests.measured import measured_hardware_file
+
+    rc = cli_main(["run", "--port", "/dev/ttyROBOBK-nope", "--no-twin", "--hardware",
+                   measured_hardware_file(tmp_path)])
     assert rc == 2
     err = capsys.readouterr().err
     assert "expected an existing port" in err and "Traceback" not in err

@@ -152,9 +152,27 @@ class PortReached(RobobkError):
     """Raised by the stand-in serial plant: the command got as far as opening the port."""
 
 
+def _measured_hardware() -> str:
+    """A hardware file as doctor writes it, once per session: a run on a port other than
+    ``sim`` requires one (docs/build.md, "Bring-up")."""
+    import tempfile
+
+    from tests.measured import measured_hardware_file
+
+    if not _MEASURED:
+        _MEASURED.append(measured_hardware_file(tempfile.mkdtemp(prefix="robobk-hw-")))
+    return _MEASURED[0]
+
+
+_MEASURED: list = []
+
+
 def run_on_stand_in_port(argv) -> tuple[int, str, bool]:
-    """``robobk run`` with the serial plant replaced: (exit, stderr, whether it was reached)."""
+    """``robobk run`` with the serial plant replaced: (exit, stderr, whether it was reached).
+    Without ``--hardware`` in ``argv`` the measured hardware file is passed."""
     reached = []
+    if "--hardware" not in argv:
+        argv = [*argv, "--hardware", _measured_hardware()]
 
     def plant(*args, **kwargs):
         reached.append(args)
@@ -484,6 +502,8 @@ FLAGS = [(["check", MODELS_DIR / "feeding.net.yaml", "--max-states", v], "--max-
 @pytest.mark.parametrize("argv, names", FLAGS, ids=lambda a: " ".join(map(str, a))[:60]
                          if isinstance(a, list) else None)
 def test_hostile_flags(argv, names):
+    if argv[:1] == ["run"]:
+        argv = [*argv, "--hardware", _measured_hardware()]
     assert_clean(*run_cli(argv), argv, 2, names)
 
 

@@ -19,7 +19,7 @@ class StandInArm:
 
     made: list = []
 
-    def __init__(self, port, options=None, twin=None, arm=None):
+    def __init__(self, port, options=None, twin=None, arm=None, require_stored_home=False):
         self.port, self.twin = port, twin
         StandInArm.made.append(self)
         self.link = type("Link", (), {"stats": {}})()
@@ -34,7 +34,10 @@ class StandInArm:
         pass
 
 
-def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatch, capsys):
+def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatch, capsys,
+                                                                       tmp_path):
+    from tests.measured import measured_hardware_file
+
     seen = {}
     real_assemble = meal_mod.assemble
 
@@ -56,7 +59,8 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatc
     monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
     monkeypatch.setattr(meal_mod, "assemble", assemble)
     monkeypatch.setattr(Supervisor, "run", run)
-    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--no-camera", "--json"])
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--no-camera", "--json",
+                 "--hardware", measured_hardware_file(tmp_path)])
     err = capsys.readouterr().err
     assert code == 1, err                                 # the stand-in run did not finish
     assert StandInArm.made[-1].twin is not None
