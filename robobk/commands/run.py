@@ -137,6 +137,20 @@ def _dry_assemble(plan) -> None:
         plant.close()
 
 
+def _write_report(out, summary, plant, sup, a, port) -> None:
+    """``summary.json`` and ``summary.html`` in ``out``; before the plant is closed (the
+    report reads the supervisor's clock, which is the plant's)."""
+    from types import SimpleNamespace
+
+    from ..sim.report import write_html
+
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n",
+                                      encoding="utf-8")
+    write_html(out / "summary.html", SimpleNamespace(plant=plant, supervisor=sup,
+                                                     timeline=a.trail, meal=a.meal),
+               summary, heading=f"Meal on {port}")
+
+
 def run(args) -> int:
     from ..config.options import load_options
     from ..errors import RobobkError
@@ -271,16 +285,9 @@ def run(args) -> int:
         summary["safety_verdict"] = ("unjudged (no twin)" if twin is None else
                                      "fail" if summary["violations"] else "pass")
         summary["log"], summary["html"] = str(log_path), str(out / "summary.html")
+        _write_report(out, summary, twin if twin is not None else plant, sup, a, args.port)
     finally:
         plant.close()
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n",
-                                      encoding="utf-8")
-    from types import SimpleNamespace
-
-    from ..sim.report import write_html
-    write_html(out / "summary.html", SimpleNamespace(
-        plant=twin if twin is not None else plant, supervisor=sup, timeline=a.trail, meal=meal),
-        summary, heading=f"Meal on {args.port}")
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:
