@@ -178,6 +178,11 @@ def run(args) -> int:
                         measured=args.port != "sim")
     if args.camera and args.no_camera:
         raise RobobkError("--camera and --no-camera: expected one of them, found both")
+    if args.no_camera and args.port != "sim":
+        # the simulated sensor reads the twin's truth: a real arm acts on pixels only
+        raise RobobkError(f"--no-camera: expected --port sim (the simulated sensor stands in for "
+                          f"the detectors in simulation only), found --port {args.port}; a real "
+                          "arm sees through --camera SRC or the twin's rendered view")
     from ..vision.camera import load_camera
     from ..vision.params import load_vision_params
     camera_model = load_camera(args.camera_file)

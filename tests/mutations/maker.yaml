@@ -51,3 +51,13 @@ mutations:
       if held != want and False:
     kills:
       - "tests/firmware/test_fw_stored_home.py::test_the_plant_starts_when_the_board_and_the_file_agree"
+
+  - id: real-arm-on-the-simulated-sensor
+    mechanism: robobk run --no-camera on a real port lets the twin's simulated sensor (the simulator's truth) decide where the food and the face are
+    file: robobk/commands/run.py
+    find: |
+      if args.no_camera and args.port != "sim":
+    replace: |
+      if args.no_camera and args.port == "nowhere":
+    kills:
+      - "tests/robobk/test_run_twin.py::test_a_real_arm_never_acts_on_the_simulated_sensor"

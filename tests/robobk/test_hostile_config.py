@@ -397,7 +397,7 @@ def test_robobk_run_refuses_before_it_opens_the_port(tmp_path, capsys, monkeypat
     _edit(models / name, edits)
     argv = (["--config", str(models / name)] if name == "supervisor.yaml"
             else ["--scenario", str(models / "scenario.yaml")])
-    code = main(["run", "--port", str(tmp_path / "no-such-port"), "--no-camera", *argv])
+    code = main(["run", "--port", str(tmp_path / "no-such-port"), *argv])
     err = capsys.readouterr().err
     assert code == 2, err
     assert "Traceback" not in err and "internal error" not in err and "no-such-port" not in err, err

@@ -59,10 +59,23 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatc
     monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
     monkeypatch.setattr(meal_mod, "assemble", assemble)
     monkeypatch.setattr(Supervisor, "run", run)
-    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--no-camera", "--json",
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--json",
                  "--hardware", measured_hardware_file(tmp_path)])
     err = capsys.readouterr().err
     assert code == 1, err                                 # the stand-in run did not finish
     assert StandInArm.made[-1].twin is not None
     assert "P12" not in seen["before"]
     assert "P12" in seen["after"], seen
+
+
+def test_a_real_arm_never_acts_on_the_simulated_sensor(monkeypatch, capsys, tmp_path):
+    """``--no-camera`` (the twin's truth in place of the detectors) is for --port sim only."""
+    from tests.measured import measured_hardware_file
+
+    monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
+    made = len(StandInArm.made)
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--no-camera",
+                 "--hardware", measured_hardware_file(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 2 and "--no-camera: expected --port sim" in err, err
+    assert len(StandInArm.made) == made                  # the port was never opened

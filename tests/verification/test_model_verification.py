@@ -41,6 +41,21 @@ def test_end_to_end_report_and_json(tmp_path, capsys):
     full = json.loads((tmp_path / "model-report.json").read_text())
     fk = full["details"]["fk.drake_agreement"]
     assert 1.6 < fk["max_mm"] < 1.8  # the URDF tool's lateral offset
+    # docs/model-verification.md quotes the report's figures ("Measured")
+    import re
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "model-verification.md").read_text()
+    doc = " ".join(doc.split())
+    text = {c["id"]: c["text"] for c in out["checks"]}
+    m = re.search(r"is ([\d.]+) mm from the mouth point .* spoon is ([\d.]+) mm clear", text["feeding.mouth_distance"])
+    assert f"{m[1]} mm from the mouth point, {m[2]} mm clear of the face" in doc, m[0]
+    m = re.search(r"annulus ([\d.]+) mm", text["workspace.coverage"])
+    assert f"is {m[1]} mm inside the reach" in doc, m[0]
+    m = re.search(r"smallest margin ([\d.]+) N·m of ([\d.]+) \((J\d)", text["load.drake_margins"])
+    assert f"smallest {float(m[1]):.2f} N·m of {float(m[2]):.2f} ({m[3]})" in doc, m[0]
+    m = re.search(r"smallest clearance ([\d.]+) mm", text["collision.poses"])
+    assert f"smallest clearance {m[1]} mm" in doc, m[0]
 
 
 def test_failing_check_gives_exit_1(tmp_path, capsys):
