@@ -34,7 +34,37 @@ def build_parser() -> argparse.ArgumentParser:
             continue
         module = importlib.import_module(f"{commands.__name__}.{info.name}")
         module.register(sub)
+    _plain_help(parser)
     return parser
+
+
+def plain(text):
+    """Help text without reST markup (the descriptions are the commands' docstrings):
+    ``:class:`~a.b.C``` → ``C``, ``:mod:`a.b``` → ``a.b``, double back-quotes → none.
+
+    >>> plain(":class:`~robobk.plants.serial.SerialPlant` on ``--port sim``")
+    'SerialPlant on --port sim'
+    """
+    import re
+
+    if not text:
+        return text
+    text = re.sub(r":[a-z]+:`~[\w.]*?\.?(\w+)`", r"\1", text)
+    text = re.sub(r":[a-z]+:`([^`]+)`", r"\1", text)
+    return text.replace("``", "")
+
+
+def _plain_help(parser) -> None:
+    """Strip reST markup from every description and option help, sub-commands included."""
+    parser.description = plain(parser.description)
+    for action in parser._actions:
+        if isinstance(action.help, str):
+            action.help = plain(action.help)
+        if isinstance(action, argparse._SubParsersAction):
+            for choice in action._choices_actions:
+                choice.help = plain(choice.help)
+            for child in action.choices.values():
+                _plain_help(child)
 
 
 def main(argv=None) -> int:

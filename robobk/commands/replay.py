@@ -32,7 +32,9 @@ __all__ = ["register", "run", "rerun_meal", "rerun_tolerance_s", "SIM_RERUN_TOLE
 def register(subparsers) -> None:
     p = subparsers.add_parser("replay", help="re-run a supervisor log and check the firings",
                               description=__doc__.split("\n\n")[1])
-    p.add_argument("log", metavar="LOG", help="JSONL log written by the supervisor")
+    p.add_argument("logs", metavar="LOG", nargs="+",
+                   help="JSONL log written by the supervisor; several (runs/simulate-*/log.jsonl) "
+                        "are replayed one after the other, each reported under its name")
     p.add_argument("--net", metavar="FILE", default=None,
                    help="net to replay against (default: the file the log names)")
     mode = p.add_mutually_exclusive_group()
@@ -128,6 +130,20 @@ def rerun_meal(records):
 
 
 def run(args) -> int:
+    """Each log in turn; the exit status is the worst (2 is raised for the first log that
+    cannot be read, naming it)."""
+    import argparse
+
+    worst = 0
+    for path in args.logs:
+        if len(args.logs) > 1 and not args.json:
+            print(f"== {path}", flush=True)
+        code = _run_one(argparse.Namespace(**{**vars(args), "log": path}))
+        worst = max(worst, code)
+    return worst
+
+
+def _run_one(args) -> int:
     from ..supervisor.log import read_log, verify_chain
     from ..supervisor.replay import net_for_log, replay_events
 

@@ -5,8 +5,8 @@ real arm (``--port /dev/ttyACM0``, any pyserial URL) or on the firmware in simav
 (``--port sim``).  A Drake digital twin follows the joint positions the firmware reports,
 so the collision and safety checks keep working.  The detectors find the face, the mouth
 and the food on pixels: from ``--camera SRC`` (a real camera: index, device, URL, or a
-recording), or, without it, on the twin's rendered view (``--no-camera``: the twin's
-simulated sensor instead; ``--no-twin`` and no camera: nothing sees, the vision places
+recording), or, without it, on the twin's rendered view (``--no-camera``, with ``--port sim``
+only: the twin's simulated sensor instead; ``--no-twin`` and no camera: nothing sees, the vision places
 time out).  A camera that cannot be opened fails before anything moves (exit 2).
 
 Every time limit (place timeouts, homing and parking, the run's own limit) is measured on
@@ -260,6 +260,8 @@ def run(args) -> int:
             say(f"homed; the meal starts ({args.bites} bite{'s' if args.bites > 1 else ''}, "
                 f"at most {limit:g} s)")
         show = None if quiet else _progress(sys.stderr)
+        if show is not None:
+            show(sup, meal)                # the place the meal starts from
         finished = sup.run(until, sup.now() + limit,
                            on_step=None if show is None else (lambda s: show(s, meal)))
         if recorder is not None:

@@ -34,6 +34,8 @@ def test_dot_renders_with_graphviz(tmp_path):
     src = to_dot(producer_consumer(3), highlight_transitions=["produce"])
     out = subprocess.run([dot, "-Tsvg"], input=src, capture_output=True, text=True, check=True).stdout
     assert "<svg" in out and "produce" in out and "buffer" in out
+    # a marked place's label is two lines (name, tokens): no backslash-n printed in the drawing
+    assert "\\n" not in out and ">●</text>" in out, out
 
 
 def test_yaml_dump_is_readable():

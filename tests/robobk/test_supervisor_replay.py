@@ -107,3 +107,21 @@ def test_a_log_with_broken_records_is_bad_input_not_a_traceback(tmp_path, capsys
     assert "the number of bites" in capsys.readouterr().err
     assert main(["replay", str(tmp_path)]) == 2
     assert "expected a log file, found a directory" in capsys.readouterr().err
+
+
+def test_several_logs_replay_one_after_the_other(tmp_path, capsys):
+    """``robobk replay runs/simulate-*/log.jsonl`` with two runs there: each is reported
+    under its name, and the worst status wins."""
+    for name, seed in (("a", 1), ("b", 2)):
+        (tmp_path / name).mkdir()
+        random_run(tmp_path / name / "log.jsonl", seed=seed, n=60)
+    good = [str(tmp_path / n / "log.jsonl") for n in ("a", "b")]
+    assert main(["replay", *good]) == 0
+    out = capsys.readouterr().out
+    assert out.count("== ") == 2 and f"== {good[1]}" in out
+    recs = [json.loads(x) for x in (tmp_path / "b" / "log.jsonl").read_text().splitlines()]
+    i = next(k for k, r in enumerate(recs) if r["kind"] == "fire" and r["transition"] != "u8_X0_X8")
+    recs[i]["transition"] = "u8_X0_X8"                       # the second log no longer replays
+    write_chained(tmp_path / "b" / "log.jsonl", recs)
+    assert main(["replay", *good]) == 1
+    assert main(["replay", good[0]]) == 0
