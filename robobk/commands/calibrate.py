@@ -19,7 +19,7 @@ __all__ = ["register"]
 
 
 def register(subparsers) -> None:
-    from ..argtypes import number
+    from ..argtypes import integer, number
     from ..vision.calibration import HANDEYE_LIMITS
 
     p = subparsers.add_parser("calibrate", help="calibrate the arm camera (intrinsics, hand-eye)",
@@ -48,6 +48,27 @@ def register(subparsers) -> None:
                    f"({lo_deg:g}..{hi_deg:g}; default {HANDEYE_LIMITS['spread_deg']:g})")
     _board(h)
     h.set_defaults(func=run_handeye)
+    from ..vision.capture import CAPTURE_LIMITS
+
+    lo, hi = CAPTURE_LIMITS["views"]
+    c = sub.add_parser("capture", help="move the arm through planned poses and take the hand-eye "
+                                       "views (writes DIR/views.yaml and the images)",
+                       description="Moves the arm (homed first) through --views poses around "
+                                   "the named pose detect, takes one image at each and writes "
+                                   "the views file for calibrate handeye: the board lies fixed "
+                                   "on the table, nothing else within reach (docs/build.md).")
+    c.add_argument("--port", required=True, help="serial port, or 'sim' (the firmware in simavr)")
+    c.add_argument("--hardware", metavar="FILE", default=None,
+                   help="the hardware file robobk doctor wrote (required on a real port)")
+    c.add_argument("--camera", metavar="SRC", default=None,
+                   help="the arm camera (required on a real port; with --port sim the twin's "
+                        "rendered view)")
+    c.add_argument("--out", metavar="DIR", required=True, help="where views.yaml and the images go")
+    c.add_argument("--views", type=integer(lo, hi), default=CAPTURE_LIMITS["default_views"],
+                   help=f"number of views ({lo}..{hi}; default {CAPTURE_LIMITS['default_views']})")
+    c.add_argument("--speed-scale", type=number(0.05, 0.5), default=0.25, metavar="F",
+                   help="fraction of the joints' speed and acceleration (0.05..0.5; default 0.25)")
+    c.set_defaults(func=run_capture)
     p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
 
 
@@ -136,3 +157,79 @@ def run_handeye(args) -> int:
     return _report(args, d, f"mount translation {d['translation']} m, quaternion {d['quaternion_xyzw']} "
                             f"({res.views_used} views; board spread {d['residual_mm']} mm, "
                             f"{d['residual_deg']}°)")
+
+
+def _check_clearance(poses, start, arm, sc) -> None:
+    """Every planned pose, and the joint-space line to it, keeps the scenario's collision
+    clearance from the arm itself, the table, the bowl and the person (Drake, the model's
+    scene); CalibrationError before the port is opened otherwise."""
+    import numpy as np
+
+    from verification.model.scene import ModelScene
+
+    from ..vision.calibration import CalibrationError
+
+    scene = ModelScene(sc, arm)
+    clear = sc.checks.collision_clearance_mm / 1000.0
+    prev = np.asarray(start, dtype=float)
+    for k, q in enumerate(list(poses) + [start]):
+        n = max(2, int(np.ceil(np.max(np.abs(q - prev)) / np.radians(0.5))) + 1)
+        for s in np.linspace(0.0, 1.0, n):
+            d, a, b = scene.min_distance(prev + s * (q - prev))
+            if d < clear:
+                raise CalibrationError(
+                    f"capture view {k}: expected {clear * 1000:g} mm of clearance along the move, "
+                    f"found {d * 1000:.1f} mm between {a} and {b}; nothing moved")
+        prev = np.asarray(q, dtype=float)
+
+
+def run_capture(args) -> int:
+    from ..config.options import load_options
+    from ..config.paths import check_writable
+    from ..config.poses import load_poses
+    from ..config.scenario import default_scenario
+    from ..errors import RobobkError
+    from ..kinematics import default_arm
+    from ..vision.capture import capture_views, plan_views
+
+    real = args.port != "sim"
+    out = Path(args.out)
+    if (out / "views.yaml").exists():
+        raise RobobkError(f"--out {out}: expected a directory without a views file, found "
+                          f"{out / 'views.yaml'} (choose a new --out)")
+    check_writable(out / "views.yaml", "--out")
+    if real and not args.camera:
+        raise RobobkError(f"--camera: expected the arm camera on a real port, found none (the "
+                          f"views are its images)")
+    sc, arm = default_scenario(), default_arm()
+    poses = load_poses(scenario=sc)
+    home = poses["home"]
+    opts = load_options(args.hardware, None if real else home, measured=real)
+    planned = plan_views(poses["detect"], arm, args.views)
+    # the homed arm parks at home; every move, from there through the views and back, first
+    _check_clearance(planned, home, arm, sc)
+    source = None
+    if args.camera:
+        from ..vision.sources import open_source
+        source = open_source(args.camera)
+    twin = plant = None
+    try:
+        from ..plants.serial import SerialPlant
+
+        if not real and source is None:
+            from ..plants.drake import DrakePlant, DrakePlantOptions
+            twin = DrakePlant(sc, None, DrakePlantOptions(camera=True), q0=home)
+        plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin, require_stored_home=real)
+        grab = source.read if source is not None else plant.camera_frame
+        capture_views(plant, grab, planned, out, arm, speed_scale=args.speed_scale)
+    finally:
+        if plant is not None:
+            plant.close()
+        elif twin is not None:
+            twin.close()
+        if source is not None:
+            source.close()
+    print(f"wrote {len(planned)} views to {out / 'views.yaml'}; next: robobk calibrate handeye "
+          f"--views {out / 'views.yaml'} --camera-file CAMERA.yaml --board COLSxROWS --square M "
+          "--out CAMERA.yaml")
+    return 0

@@ -174,3 +174,36 @@ def test_each_run_gets_a_directory_of_its_own(tmp_path, monkeypatch):
     first.mkdir(parents=True)
     second, log2 = _out_dir(args)
     assert second.name == "run-20260101-120000-2" and log2 == second / "log.jsonl"
+
+
+CAPTURE_CASES = {
+    "no camera on a real port": (lambda d: ["--hardware", _measured(d)],
+                                 ["--camera: expected the arm camera on a real port"]),
+    "no hardware file": (lambda d: ["--camera", "0"], ["--hardware: expected the hardware file"]),
+    "a views file already there": (lambda d: ["--camera", "0", "--out", _with_views(d)],
+                                   ["expected a directory without a views file"]),
+    "too few views": (lambda d: ["--camera", "0", "--views", "2"], ["--views"]),
+}
+
+
+def _with_views(d):
+    (d / "old").mkdir()
+    (d / "old" / "views.yaml").write_text("[]\n")
+    return str(d / "old")
+
+
+@pytest.mark.parametrize("case", sorted(CAPTURE_CASES))
+def test_capture_checks_its_inputs_before_the_port_is_opened(tmp_path, capsys, monkeypatch, case):
+    rec = _recorder(monkeypatch)
+    argv, fragments = CAPTURE_CASES[case]
+    args = argv(tmp_path)
+    if "--out" not in args:
+        args += ["--out", str(tmp_path / "views")]
+    code = main(["calibrate", "capture", "--port", "recorder://arm", *args])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "Traceback" not in err
+    for f in fragments:
+        assert f in err, (f, err)
+    assert rec.OPENED == [] and bytes(rec.WRITTEN) == b""
+    assert not (tmp_path / "views" / "views.yaml").exists()

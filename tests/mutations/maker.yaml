@@ -61,3 +61,13 @@ mutations:
       if args.no_camera and args.port == "nowhere":
     kills:
       - "tests/robobk/test_run_twin.py::test_a_real_arm_never_acts_on_the_simulated_sensor"
+
+  - id: capture-moves-unchecked
+    mechanism: the capture's planned moves are not checked against the scene (the arm may be driven into the table)
+    file: robobk/commands/calibrate.py
+    find: |
+      if d < clear:
+    replace: |
+      if d < -1.0:
+    kills:
+      - "tests/robobk/test_vision_calibration.py::test_capture_refuses_a_move_into_the_table"

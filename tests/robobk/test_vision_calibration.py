@@ -191,3 +191,70 @@ def test_a_degenerate_solution_is_named():
                      (far, "500 mm from the forearm")):
         why = _solution_problem(X, 0.0, 0.0, 5.0, 2.0)
         assert why is not None and words in why, (words, why)
+
+
+def test_captured_views_recover_the_mount(tmp_path, true_camera):
+    """``capture_views`` drives a plant through the planned poses and writes the views file;
+    a board fixed on the table, seen by a camera of known mount, gives that mount back
+    within 2 mm and 1° (the views file and images read as ``calibrate handeye`` reads them)."""
+    import yaml
+
+    from robobk.kinematics import default_arm
+    from robobk.plants import CameraFrame
+    from robobk.plants.ideal import IdealPlant
+    from robobk.vision.capture import capture_views, plan_views
+
+    arm = default_arm()
+    centre = np.radians([-10.0, 60.0, -100.0, 0.0])
+    X_CB0 = np.eye(4)
+    X_CB0[:3, 3] = (-0.1, -0.0625, 0.3)
+    X_WB = camera_pose(centre, true_camera) @ X_CB0          # the board, fixed on the table
+
+    def frames(t, q):
+        img = render_board(true_camera, np.linalg.inv(camera_pose(q, true_camera)) @ X_WB, BOARD, SQUARE)
+        return CameraFrame(t, img)
+
+    plant = IdealPlant(q0=centre, frame_source=frames)
+    views = capture_views(plant, plant.camera_frame, plan_views(centre, arm), tmp_path, arm)
+    assert len(views) == 12 and np.allclose(plant.joint_state().q, centre)   # back at the start
+    assert yaml.safe_load((tmp_path / "views.yaml").read_text()) == views
+    joints = [np.radians(v["joints_deg"]) for v in views]
+    images = [cv2.imread(str(tmp_path / v["image"]), cv2.IMREAD_GRAYSCALE) for v in views]
+    res = calibrate_handeye(joints, images, true_camera.with_mount(np.eye(4)), BOARD, SQUARE)
+    E = np.linalg.inv(true_camera.X_3C) @ res.X_3C
+    assert res.views_used >= 10
+    assert np.linalg.norm(E[:3, 3]) < 0.002
+    assert math.degrees(math.acos(min(1.0, (np.trace(E[:3, :3]) - 1) / 2))) < 1.0
+
+
+def test_a_fault_during_capture_stops_it(tmp_path):
+    from robobk.errors import PlantFault
+    from robobk.kinematics import default_arm
+    from robobk.plants.ideal import IdealPlant
+    from robobk.vision.capture import capture_views, plan_views
+
+    arm = default_arm()
+    centre = np.radians([-10.0, 60.0, -100.0, 0.0])
+    plant = IdealPlant(q0=centre)
+    plant.inject("estop_pressed", source="pin")
+    with pytest.raises(PlantFault, match="estop_pressed"):
+        capture_views(plant, plant.camera_frame, plan_views(centre, arm), tmp_path, arm)
+    assert plant.stops == 1 and not (tmp_path / "views.yaml").exists()
+    with pytest.raises(CalibrationError, match="expected 3..40 views"):
+        plan_views(centre, arm, n=2)
+
+
+def test_capture_refuses_a_move_into_the_table():
+    """The planned moves are checked against the model's scene before the port is opened."""
+    from robobk.commands.calibrate import _check_clearance
+    from robobk.config.poses import load_poses
+    from robobk.config.scenario import default_scenario
+    from robobk.kinematics import default_arm
+
+    arm, sc = default_arm(), default_scenario()
+    poses = load_poses(scenario=sc)
+    _check_clearance([poses["detect"]], poses["home"], arm, sc)          # the named poses: clear
+    down = np.array(poses["home"], dtype=float)
+    down[1] = np.radians(-60.0)                                          # the upper arm points down
+    with pytest.raises(CalibrationError, match="clearance along the move"):
+        _check_clearance([down], poses["home"], arm, sc)
