@@ -295,3 +295,27 @@ def _motion_checks(link, maker, arm, home_q, options, jog_deg, timeout, r, cfg_a
             "park_steps": home_m,
         }
     r.measured["config_state"] = ConfigState.VALID.name if r.ok else None
+
+
+def check_stored_home(link: Link, home_steps, port) -> None:
+    """Refuse (:class:`~robobk.errors.RobobkError`) unless the board holds ``home_steps``,
+    the home positions of the hardware file, and its EEPROM image was accepted (a real arm's
+    run: ``SerialPlant(require_stored_home=True)``).  Only STATUS and GET_CONFIG are sent:
+    nothing moves."""
+    from ..errors import RobobkError
+
+    st = link.command(Command.STATUS)
+    if st["alarm"] == Alarm.CONFIG:
+        raise RobobkError(
+            "the board's EEPROM configuration: expected the one robobk doctor stored, found it "
+            f"refused (corrupt or another firmware's): run robobk doctor --port {port} to "
+            "measure the home positions again and store them; nothing moved")
+    held = [int(link.command(Command.GET_CONFIG, Config.HOME_POSITION, ax)["value"])
+            for ax in range(4)]
+    want = [int(x) for x in home_steps]
+    if held != want:
+        raise RobobkError(
+            f"home_steps: expected the hardware file and the board to agree, found the file's "
+            f"{want} and the board's {held} (its EEPROM: all zeros when erased, e.g. by "
+            f"reflashing); run robobk doctor --port {port} again to measure them on this arm "
+            "and store both, or pass the hardware file doctor wrote for this board; nothing moved")

@@ -146,7 +146,8 @@ class SerialPlant:
         The real arm (``robobk run --port P``): before anything is sent that changes the
         board's state, read the home positions it holds (loaded from its EEPROM at boot,
         where ``robobk doctor`` stored them) and refuse (:class:`RobobkError`, nothing
-        moved) unless they are ``options.home_steps`` and the EEPROM image was accepted.
+        moved) unless they are ``options.home_steps`` and the EEPROM image was accepted
+        (:func:`robobk.hardware.doctor.check_stored_home`).
     """
 
     n_joints = 4
@@ -208,7 +209,8 @@ class SerialPlant:
         self.link.add_listener(self._on_fw_event)
         try:
             if require_stored_home:
-                self._check_stored_home()
+                from ..hardware.doctor import check_stored_home
+                check_stored_home(self.link, self.options.home_steps, self.port)
             self._configure()
             self._poll()
             if self.options.home_on_start:
@@ -220,26 +222,6 @@ class SerialPlant:
             raise
 
     # ------------------------------------------------------------------ setup
-    def _check_stored_home(self):
-        """Refuse unless the board's home positions are the hardware file's (module notes,
-        ``require_stored_home``).  Only STATUS and GET_CONFIG are sent: nothing moves."""
-        st = self.link.command(Command.STATUS)
-        if st["alarm"] == Alarm.CONFIG:
-            raise RobobkError(
-                "the board's EEPROM configuration: expected the one robobk doctor stored, "
-                "found it refused (corrupt or another firmware's): run robobk doctor --port "
-                f"{self.port} to measure the home positions again and store them; nothing moved")
-        held = [int(self.link.command(Command.GET_CONFIG, Config.HOME_POSITION, ax)["value"])
-                for ax in range(4)]
-        want = [int(x) for x in self.options.home_steps]
-        if held != want:
-            raise RobobkError(
-                f"home_steps: expected the hardware file and the board to agree, found the "
-                f"file's {want} and the board's {held} (its EEPROM: all zeros when erased, e.g. "
-                "by reflashing); run robobk doctor --port "
-                f"{self.port} again to measure them on this arm and store both, or pass the "
-                "hardware file doctor wrote for this board; nothing moved")
-
     def _configure(self):
         o, arm = self.options, self.arm
         spr = np.asarray(arm.steps_per_rev, dtype=float)

@@ -44,7 +44,7 @@ mutations:
 
   - id: stored-home-not-compared
     mechanism: a hardware file whose home positions disagree with the board's EEPROM is used (the arm believes wrong angles after homing)
-    file: robobk/plants/serial.py
+    file: robobk/hardware/doctor.py
     find: |
       if held != want:
     replace: |
