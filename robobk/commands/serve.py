@@ -58,7 +58,8 @@ def register(subparsers) -> None:
                    help="the panel's controls and timings (default models/panel.yaml)")
     p.add_argument("--no-camera", action="store_true", help="do not render the camera")
     p.add_argument("--hardware", metavar="FILE", default=None,
-                   help="with --port: SerialPlant options (firmware/hardware.example.yaml)")
+                   help="with --port: the hardware file robobk doctor wrote (required on a real "
+                        "port: the home positions it measured; firmware/hardware.example.yaml)")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write log.jsonl here (default runs/serve-<time>)")
     p.set_defaults(func=run)
