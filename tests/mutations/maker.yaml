@@ -71,3 +71,13 @@ mutations:
       if d < -1.0:
     kills:
       - "tests/robobk/test_vision_calibration.py::test_capture_refuses_a_move_into_the_table"
+
+  - id: jog-beyond-the-joint-limits
+    mechanism: a manual jog past a joint limit is sent to the arm
+    file: robobk/commands/jog.py
+    find: |
+      bad = np.flatnonzero((goal < lo - 1e-9) | (goal > hi + 1e-9))
+    replace: |
+      bad = np.flatnonzero(goal > np.inf)
+    kills:
+      - "tests/robobk/test_jog.py::test_jogs_move_within_the_limits_and_refuse_beyond"
