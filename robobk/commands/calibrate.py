@@ -54,9 +54,10 @@ def register(subparsers) -> None:
     c = sub.add_parser("capture", help="move the arm through planned poses and take the hand-eye "
                                        "views (writes DIR/views.yaml and the images)",
                        description="Moves the arm (homed first) through --views poses around "
-                                   "the named pose detect, takes one image at each and writes "
-                                   "the views file for calibrate handeye: the board lies fixed "
-                                   "on the table, nothing else within reach (docs/build.md).")
+                                   "the named pose look_at_bowl, takes one image at each and "
+                                   "writes the views file for calibrate handeye: the board lies "
+                                   "flat where the bowl goes, nothing else within reach "
+                                   "(docs/build.md).")
     c.add_argument("--port", required=True, help="serial port, or 'sim' (the firmware in simavr)")
     c.add_argument("--hardware", metavar="FILE", default=None,
                    help="the hardware file robobk doctor wrote (required on a real port)")
@@ -205,7 +206,7 @@ def run_capture(args) -> int:
     poses = load_poses(scenario=sc)
     home = poses["home"]
     opts = load_options(args.hardware, None if real else home, measured=real)
-    planned = plan_views(poses["detect"], arm, args.views)
+    planned = plan_views(poses["look_at_bowl"], arm, args.views)
     # the homed arm parks at home; every move, from there through the views and back, first
     _check_clearance(planned, home, arm, sc)
     source = None

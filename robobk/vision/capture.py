@@ -1,8 +1,8 @@
 """Capturing the hand–eye views: the arm moves through planned poses, the camera takes one
 image at each, and the joint angles the arm *reports* there go into the views file.
 
-:func:`plan_views` spreads the poses around a centre pose (the named pose ``detect``, from
-which the camera sees the table): joint 1 turns the forearm about the vertical axis, joints
+:func:`plan_views` spreads the poses around a centre pose (the named pose ``look_at_bowl``,
+from which the camera looks down at the bowl's place on the table): joint 1 turns the forearm about the vertical axis, joints
 2 and 3 about the horizontal one, so the views determine the mount (the checks of
 :func:`~robobk.vision.calibration.calibrate_handeye`).  :func:`capture_views` drives any
 :class:`~robobk.plants.Plant` there with synchronised trapezoids, waits for each move to end
