@@ -131,15 +131,15 @@ mutations:
   - id: run-opens-port-after-checks
     mechanism: robobk run reads and checks every file before it opens the serial port
     file: robobk/commands/run.py
-    find: "    opts = load_options(args.hardware, poses[\"home\"] if args.port == \"sim\" else None)\n"
-    replace: "    from ..hardware.link import open_port as _open_port\n    if args.port != \"sim\":\n        _open_port(args.port).close()\n    opts = load_options(args.hardware, poses[\"home\"] if args.port == \"sim\" else None)\n"
+    find: "    opts = load_options(args.hardware, poses[\"home\"] if args.port == \"sim\" else None,\n"
+    replace: "    from ..hardware.link import open_port as _open_port\n    if args.port != \"sim\":\n        _open_port(args.port).close()\n    opts = load_options(args.hardware, poses[\"home\"] if args.port == \"sim\" else None,\n"
     kills:
       - "tests/firmware/test_fw_prerun_checks.py::test_run_checks_every_file_before_the_port_is_opened[park beyond the joint limits]"
   - id: run-log-writable-first
     mechanism: robobk run refuses an unwritable --log before the port is opened
     file: robobk/commands/run.py
     find: |
-      check_writable(args.log, "--log")
+      check_writable(log_path, "--log" if args.log else "--out")
     replace: |
       pass
     kills:
