@@ -59,7 +59,7 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatc
     monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
     monkeypatch.setattr(meal_mod, "assemble", assemble)
     monkeypatch.setattr(Supervisor, "run", run)
-    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--json",
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--json", "--out", str(tmp_path / "run"),
                  "--hardware", measured_hardware_file(tmp_path)])
     err = capsys.readouterr().err
     assert code == 1, err                                 # the stand-in run did not finish
