@@ -50,3 +50,28 @@ def test_the_check_finds_a_missing_path(tmp_path):
     bad.write_text("See `models/no-such-file.yaml` and [the guide](docs/nowhere.md); "
                    "`models/person*.yaml` and `runs/simulate-1/log.jsonl` are fine.\n")
     assert _missing(bad) == ["docs/nowhere.md", "models/no-such-file.yaml"]
+
+
+def test_the_build_guides_commands_parse():
+    """Every ``robobk`` command line in docs/build.md's examples is one the CLI accepts (its
+    options exist, its values are in range): the guide cannot drift from the commands."""
+    import shlex
+
+    from robobk.cli import build_parser
+
+    text = (ROOT / "docs" / "build.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```\n(.*?)```", text, re.S)
+    lines = " ".join(b.replace("\\\n", " ") for b in blocks).replace(" robobk ", "\nrobobk ")
+    cmds = [ln.strip() for ln in lines.splitlines() if ln.strip().startswith("robobk ")]
+    # inline command lines (a command with options; a bare `robobk doctor` is a name)
+    cmds += [c for c in re.findall(r"`(robobk [^`]+)`", " ".join(text.split())) if " --" in c]
+    parser = build_parser()
+    checked = 0
+    for cmd in cmds:
+        argv = shlex.split(cmd)[1:]
+        try:
+            parser.parse_args(argv)
+        except SystemExit as exc:
+            raise AssertionError(f"docs/build.md: {cmd!r} is refused by the CLI") from exc
+        checked += 1
+    assert checked >= 8, cmds
