@@ -184,6 +184,18 @@ def _check_clearance(poses, start, arm, sc) -> None:
         prev = np.asarray(q, dtype=float)
 
 
+def _fresh(source, flush: int = 5):
+    """``grab()`` for a camera source: a live camera's driver queues a few frames, so the
+    latest of ``flush`` reads is taken (one taken after the arm has settled); a recording or a
+    folder gives its next image."""
+    def grab():
+        frame = None
+        for _ in range(flush if getattr(source, "is_file", True) is False else 1):
+            frame = source.read() or frame
+        return frame
+    return grab
+
+
 def run_capture(args) -> int:
     from ..config.options import load_options
     from ..config.paths import check_writable
@@ -221,7 +233,7 @@ def run_capture(args) -> int:
             from ..plants.drake import DrakePlant, DrakePlantOptions
             twin = DrakePlant(sc, None, DrakePlantOptions(camera=True), q0=home)
         plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin, require_stored_home=real)
-        grab = source.read if source is not None else plant.camera_frame
+        grab = _fresh(source) if source is not None else plant.camera_frame
         capture_views(plant, grab, planned, out, arm, speed_scale=args.speed_scale)
     finally:
         if plant is not None:
