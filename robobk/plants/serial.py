@@ -142,12 +142,18 @@ class SerialPlant:
     options : SerialPlantOptions, optional
     twin : DrakePlant, optional
         Digital twin that mirrors the reported positions (camera, collisions, person).
+    require_stored_home : bool
+        The real arm (``robobk run --port P``): before anything is sent that changes the
+        board's state, read the home positions it holds (loaded from its EEPROM at boot,
+        where ``robobk doctor`` stored them) and refuse (:class:`RobobkError`, nothing
+        moved) unless they are ``options.home_steps`` and the EEPROM image was accepted
+        (:func:`robobk.hardware.doctor.check_stored_home`).
     """
 
     n_joints = 4
 
     def __init__(self, port: str, arm=None, options: SerialPlantOptions | None = None,
-                 twin=None):
+                 twin=None, require_stored_home: bool = False):
         self.arm = arm or default_arm()
         self.options = options or SerialPlantOptions()
         bad = self.options.problem()
@@ -202,6 +208,9 @@ class SerialPlant:
             raise
         self.link.add_listener(self._on_fw_event)
         try:
+            if require_stored_home:
+                from ..hardware.doctor import check_stored_home
+                check_stored_home(self.link, self.options.home_steps, self.port)
             self._configure()
             self._poll()
             if self.options.home_on_start:

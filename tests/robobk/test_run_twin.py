@@ -20,7 +20,7 @@ class StandInArm:
 
     made: list = []
 
-    def __init__(self, port, options=None, twin=None, arm=None):
+    def __init__(self, port, options=None, twin=None, arm=None, require_stored_home=False):
         self.port, self.twin = port, twin
         StandInArm.made.append(self)
         self.link = type("Link", (), {"stats": {}})()
@@ -47,6 +47,8 @@ def _recording(tmp_path):
 
 def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatch, capsys,
                                                                         tmp_path):
+    from tests.measured import measured_hardware_file
+
     seen = {}
     real_assemble = meal_mod.assemble
 
@@ -69,7 +71,7 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatc
     monkeypatch.setattr(meal_mod, "assemble", assemble)
     monkeypatch.setattr(Supervisor, "run", run)
     code = main(["run", "--port", "/dev/ttyROBOBK-TEST", "--camera", str(_recording(tmp_path)),
-                 "--json"])
+                 "--json", "--out", str(tmp_path / "run"), "--hardware", measured_hardware_file(tmp_path)])
     err = capsys.readouterr().err
     assert code == 1, err                                 # the stand-in run did not finish
     assert StandInArm.made[-1].twin is not None
@@ -79,13 +81,16 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatc
 
 @pytest.mark.parametrize("argv", [["--no-camera"], []], ids=["no-camera", "twin's view"])
 def test_a_real_arm_never_acts_on_the_twins_view_or_the_simulated_sensor(monkeypatch, capsys,
-                                                                          argv):
+                                                                          tmp_path, argv):
     """On a real port the actions see the arm's own camera: ``--no-camera`` (the simulated
     sensor reading the twin's truth) and no ``--camera`` beside a twin (the twin's rendered
     view of an invented person) are refused before the port is opened."""
     StandInArm.made.clear()
     monkeypatch.setattr(serial_mod, "SerialPlant", StandInArm)
-    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", *argv])
+    from tests.measured import measured_hardware_file
+
+    code = main(["run", "--port", "/dev/ttyROBOBK-TEST", *argv,
+                 "--hardware", measured_hardware_file(tmp_path)])
     err = capsys.readouterr().err
     assert code == 2 and "--camera: a real arm acts on its own camera" in err, err
     assert StandInArm.made == []
