@@ -54,9 +54,11 @@ def test_feeding_cycle_on_the_simulated_firmware(capsys, tmp_path):
 
 
 def test_the_twin_person_presses_the_firmware_abort_pin(capsys, tmp_path):
-    """The scripted person's e-stop drives A0: the firmware halts itself, the net goes to X8."""
+    """The scripted person's e-stop drives A0: the firmware halts itself, the net goes to X8.
+    (The camera is the first test's; here the twin's simulated sensor finds the face, so the
+    run costs no rendering.)"""
     log = tmp_path / "run.jsonl"
-    rc = main(["run", "--port", "sim", "--bites", "1", "--person", "estop", "--json",
+    rc = main(["run", "--port", "sim", "--bites", "1", "--person", "estop", "--json", "--no-camera",
                "--log", str(log), "--out", str(tmp_path / "run"), "--quiet"])
     cap = capsys.readouterr()
     assert cap.out, (rc, cap.err)
