@@ -5,7 +5,9 @@ SHELL := /bin/bash
 VENV  := .venv
 BIN   := $(VENV)/bin
 STAMP := $(VENV)/.robobk-installed
-JOBS  ?= 2
+# test workers: twice the cores of the 2-core machines the suite is sized for, because much of
+# it waits on simulators (simavr in lockstep, Drake's renderer, Chromium), not on a core
+JOBS  ?= 4
 
 .PHONY: setup demo test bench verify firmware lock clean
 
