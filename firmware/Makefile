@@ -56,8 +56,8 @@ host-test: $(BUILD)/host/core-tests
 	$(BUILD)/host/core-tests
 
 sim: $(BUILD)/robobk.elf $(BUILD)/robobk-sim
-$(BUILD)/robobk-sim: sim/harness.c | $(BUILD)
-	$(SIM_CC) $(SIM_FLAGS) $< -o $@ $(SIM_LIBS)
+$(BUILD)/robobk-sim: sim/harness.c sim/hx711.c | $(BUILD)
+	$(SIM_CC) $(SIM_FLAGS) $^ -o $@ $(SIM_LIBS)
 
 # `make arduino`: the sketch built the way the Arduino IDE builds it (Debian's
 # arduino-core-avr: the core as an archive, the core's main(), Arduino.h before the .ino).
@@ -96,7 +96,7 @@ FUZZ_CXX ?= clang++
 COMMA := ,
 FUZZ_FLAGS := -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
     -Ifuzz/include -I$(SRC) -Ifuzz
-FUZZ_CORE := $(filter-out $(SRC)/stepper.cpp $(SRC)/serial.cpp $(SRC)/firmware.cpp,$(AVR_SRCS))
+FUZZ_CORE := $(filter-out $(SRC)/stepper.cpp $(SRC)/serial.cpp $(SRC)/firmware.cpp $(SRC)/loadcell.cpp,$(AVR_SRCS))
 fuzz: $(BUILD)/fuzz/fuzz-frame $(BUILD)/fuzz/fuzz-protocol $(BUILD)/fuzz/corrupt-frames
 $(BUILD)/fuzz/fuzz-frame: fuzz/fuzz_frame.cpp $(SRC)/frame.cpp | $(BUILD)/fuzz
 	$(FUZZ_CXX) $(FUZZ_FLAGS) $^ -o $@

@@ -3,8 +3,8 @@
 # field structs, pack/unpack functions) and robobk/hardware/protocol_gen.py (enums, struct
 # formats, limits); tests/firmware/test_fw_protocol_gen.py fails if they drift.
 # Multi-byte fields are little-endian, except the CRC, which is sent high byte first.
-version: 3
-firmware_version: 0x0300     # PING reports it; the host's doctor compares it
+version: 4
+firmware_version: 0x0400     # PING reports it; the host's doctor compares it
 f_cpu: 16000000              # the Uno's crystal: timers, baud divisor, the simulator's clock
 baud: 115200
 watchdog_ms: 250          # no valid frame for this long while drivers are enabled -> stop, drivers off
@@ -28,6 +28,9 @@ limits:
   limit_debounce_ms: 4          # a limit input must read asserted this long to count
   contactor_settle_ms: 60       # the motor-power contactor must follow the e-stop circuit within this
   input_debounce_ms: 20         # hold (A1) / resume (A2) buttons
+  loadcell_hz: 80               # the HX711's output data rate (RATE pin high): one sample per 12.5 ms
+  loadcell_timeout_ms: 60       # no data-ready for this long (almost 5 periods) -> alarm LOADCELL
+  loadcell_startup_ms: 400      # after reset: the HX711's power-up settling (4 periods) and margin
 
 # Commands (host -> MCU).  args/reply are the fields after the type byte (reply after ACK + cmd).
 # A field type "i32[4]" is four i32 named pos0..pos3 on the host and an array in C.
@@ -38,7 +41,7 @@ commands:
                 reply: [[protocol, u8], [firmware, u16], [tick_hz, u16], [protocol_hash, u32]]}
   STATUS:      {code: 0x02, idempotent: true,  args: [],
                 reply: [[state, u8], [alarm, u8], [homed, u8], [flags, u8], [queue, u8], [free, u8],
-                        [pos, "i32[4]"]]}
+                        [pos, "i32[4]"], [load_mn, i16], [load_seq, u8]]}
   HOME:        {code: 0x03, idempotent: false, args: [[mask, u8]], reply: []}
   MOVE:        {code: 0x04, idempotent: false, args: [[pos, "i32[4]"], [duration_ms, u16]],
                 reply: [[id, u8]]}
@@ -100,6 +103,8 @@ alarms:
   HOMING_FAILED: 5
   CONTACTOR: 6      # the motor-power contactor's feedback disagrees with the e-stop circuit
   CONFIG: 7         # the EEPROM configuration is corrupt or foreign: refused, defaults in RAM
+  CONTACT: 8        # the spoon's load cell read a force beyond CONTACT_LIMIT: steps halted, drivers off
+  LOADCELL: 9       # the load cell's HX711 gave no sample for loadcell_timeout_ms, or its DOUT is stuck low
 
 # BOOT.config
 config_states:
@@ -131,10 +136,14 @@ config:
   DIR_INVERT:     {code: 8, min: 0, max: 1, default: [0, 0, 0, 0]}
   HOMING_DIR:     {code: 9, min: -1, max: 1, default: [-1, -1, -1, 0]}  # 0: no switch, HOME declares HOME_POSITION
   JUNCTION_DV:    {code: 10, min: 0, max: 5000, default: [40, 40, 40, 20]}  # steps/s an axis' speed may jump where two MOVEs meet
+  # the spoon's load cell (axis 0 only; the other axes' values are stored and ignored):
+  LOAD_TARE:      {code: 11, min: -8388608, max: 8388607, default: [0, 0, 0, 0]}  # HX711 counts at no load
+  LOAD_SCALE:     {code: 12, min: 1000, max: 2000000, default: [213850, 213850, 213850, 213850]}  # counts per newton (1 kg cell, 1 mV/V, 5 V, gain 128)
+  CONTACT_LIMIT:  {code: 13, min: 500, max: 20000, default: [4000, 4000, 4000, 4000]}  # mN: |load| beyond it latches CONTACT (docs/safety-case.md)
 
 eeprom:
   magic: 0x5242           # "RB"
-  layout: 1               # bump when the stored table changes shape
+  layout: 2               # bump when the stored table changes shape (2: the load cell's parameters)
 
 axes: 4
 step_tick_hz: 25000      # step timer rate: the fastest step rate of any axis

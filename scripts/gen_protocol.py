@@ -48,7 +48,8 @@ FRAME_KEYS = ("layout", "encoding", "delimiter", "max_payload", "crc_poly", "crc
 #: the decoded frame's layout both codecs (frame.cpp, frames.py) implement: the source must
 #: name this one, so a layout change cannot reach one side only
 FRAME_LAYOUT = ["len", "seq", "payload", "crc"]
-LIMIT_KEYS = ("move_target_max", "limit_debounce_ms", "contactor_settle_ms", "input_debounce_ms")
+LIMIT_KEYS = ("move_target_max", "limit_debounce_ms", "contactor_settle_ms", "input_debounce_ms",
+              "loadcell_hz", "loadcell_timeout_ms", "loadcell_startup_ms")
 #: bytes a frame adds around its payload: len + seq + crc16 (decoded); COBS code byte + 2 delimiters
 DECODED_OVERHEAD = 4
 WIRE_OVERHEAD = 3
@@ -318,7 +319,7 @@ def render_header(s: Spec) -> str:
     define("RBK_CRC_INIT", f"0x{fr['crc_init']:04X}")
     define("RBK_INTERBYTE_TIMEOUT_MS", fr["interbyte_timeout_ms"])
     define("RBK_MOVE_TARGET_MAX", f"0x{lim['move_target_max']:08X}L")
-    for k in ("limit_debounce_ms", "contactor_settle_ms", "input_debounce_ms"):
+    for k in LIMIT_KEYS[1:]:
         define(f"RBK_{k.upper()}", lim[k])
     define("RBK_EEPROM_MAGIC", f"0x{s.eeprom['magic']:04X}")
     define("RBK_EEPROM_LAYOUT", s.eeprom["layout"])
@@ -379,7 +380,7 @@ def render_module(s: Spec) -> str:
                      ("MOVE_TARGET_MAX", lim["move_target_max"]),
                      ("LIMIT_DEBOUNCE_MS", lim["limit_debounce_ms"]),
                      ("CONTACTOR_SETTLE_MS", lim["contactor_settle_ms"]),
-                     ("INPUT_DEBOUNCE_MS", lim["input_debounce_ms"]),
+                     *((k.upper(), lim[k]) for k in LIMIT_KEYS[3:]),
                      ("EEPROM_MAGIC", s.eeprom["magic"]), ("EEPROM_LAYOUT", s.eeprom["layout"])):
         o.append(f"{key} = {val!r}")
     o.append("")

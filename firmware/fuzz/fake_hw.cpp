@@ -2,13 +2,15 @@
  *
  * The parser, the protocol layer, the command table, the planner, homing and the
  * configuration are the firmware's own code; below them this file stands in for the
- * step ISR (segments are consumed at once and their steps counted) and the UART (the
- * harness fills and drains its buffers); safety.cpp runs as it is, on fake timer registers.
+ * step ISR (segments are consumed at once and their steps counted), the UART (the
+ * harness fills and drains its buffers) and the load cell (a healthy one reading 0 mN);
+ * safety.cpp runs as it is, on fake timer registers.
  */
 #include <string.h>
 #include "config.h"
 #include "fake_hw.h"
 #include "homing.h"
+#include "loadcell.h"
 #include "motion.h"
 #include "protocol.h"
 #include "safety.h"
@@ -81,6 +83,13 @@ extern "C" void TIMER2_COMPA_vect(void);
 void fake_tick_ms(uint32_t n) {
     while (n--) TIMER2_COMPA_vect();
 }
+
+/* the load cell: a healthy amplifier with nothing on the spoon, a sample every pass */
+void loadcell_init(void) {}
+uint8_t loadcell_poll(uint32_t) { return 1; }
+int16_t loadcell_mn(void) { return 0; }
+uint8_t loadcell_seq(void) { return 0; }
+uint8_t loadcell_health(void) { return LOADCELL_OK; }
 
 /* the UART */
 void serial_init(uint32_t) {}

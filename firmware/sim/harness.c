@@ -22,6 +22,13 @@
  *   status | abort 0|1 | limit AXIS 0|1|auto | limit_at AXIS N|none | reset | run CYCLES
  *   cut estop|power|X|Y|Z 0|1 | contactor auto|weld|drop | button hold|resume 0|1
  *   eeprom_read ADDR N | eeprom_write ADDR HEX | inject HEX | mark A [B] | stats_reset | quit
+ *   hx711 COUNTS | hx711_mode ok|dead|stuck
+ * The spoon's HX711 (hx711.c) sits on A3 (DOUT) and A4 (PD_SCK): "hx711 COUNTS" sets the
+ * bridge's reading for the next conversions (the host side turns the load on the spoon and the
+ * contact force into counts); status reports hx_samples/hx_reads/hx_bad/hx_sck_max/hx_pd/
+ * hx_last_read, and isr_lat_max, the longest delay of the step interrupt from pending to
+ * running (what the HX711's bit-banging with interrupts masked costs it).
+ * Joint 4's IN3 and IN4 are modelled as the 74HC02 makes them: NOR(IN1, EN) and NOR(IN2, EN).
  * "mark A [B]" (byte addresses of instructions) times the main context from each arrival at A
  * to the next arrival at B (default A: the period between arrivals, e.g. a main loop pass);
  * status reports mark_n/mark_sum/mark_min/mark_max in cycles, stats_reset clears them;
@@ -55,12 +62,12 @@
 #include <simavr/sim_irq.h>
 
 #include "../robobk/src/protocol_gen.h"   /* RBK_F_CPU: the one source */
+#include "hx711.h"
 
 #define F_CPU RBK_F_CPU
 #define E2END_328P 1023   /* the ATmega328P's last EEPROM address */
 #define CONTACTOR_MS 10   /* the contactor drops out (or pulls in) this long after the circuit */
 #define PORTB_ADDR 0x25
-#define PORTC_ADDR 0x28
 #define DDRB_ADDR 0x24
 #define PORTD_ADDR 0x2B
 #define VEC_TIMER1_COMPA 11
@@ -79,7 +86,7 @@ static long long steps[4], pos[4];
 static uint64_t last_step_cycle, pulse_start[3], pulse_min = UINT64_MAX;
 static int step_level[3];
 static int j4_phase = -1;
-static uint64_t isr_start, isr_n, isr_sum, isr_max;
+static uint64_t isr_start, isr_n, isr_sum, isr_max, isr_pending, isr_lat_max;
 static uint64_t rx_count, rx_last_cycle, tx_count, tx_last_cycle;
 static uint64_t en_change_cycle;   /* the last change of the drivers' enable pin (PB0) */
 /* "mark A B": spans of main-context time from reaching the instruction at byte address A to
@@ -178,8 +185,9 @@ static void on_step(struct avr_irq_t *irq, uint32_t value, void *param) {
 
 static void on_coil(struct avr_irq_t *irq, uint32_t value, void *param) {
     (void)irq; (void)value; (void)param;
-    uint8_t b = avr->data[PORTB_ADDR], c = avr->data[PORTC_ADDR];
-    int in1 = (b >> 4) & 1, in2 = (b >> 5) & 1, in3 = (c >> 3) & 1, in4 = (c >> 4) & 1;
+    uint8_t b = avr->data[PORTB_ADDR];
+    int en_high = b & 1;   /* the 74HC02: IN3 = NOR(IN1, EN), IN4 = NOR(IN2, EN) */
+    int in1 = (b >> 4) & 1, in2 = (b >> 5) & 1, in3 = !(in1 | en_high), in4 = !(in2 | en_high);
     int pat = (in1 << 3) | (in2 << 2) | (in3 << 1) | in4;
     int ph;
     switch (pat) {
@@ -198,10 +206,17 @@ static void on_coil(struct avr_irq_t *irq, uint32_t value, void *param) {
     j4_phase = ph;
 }
 
+static void on_isr_pending(struct avr_irq_t *irq, uint32_t value, void *param) {
+    (void)irq; (void)param;
+    if (value) isr_pending = avr->cycle;
+}
+
 static void on_isr(struct avr_irq_t *irq, uint32_t value, void *param) {
     (void)irq; (void)param;
     if (value) {
         isr_start = avr->cycle;
+        if (isr_pending && avr->cycle - isr_pending > isr_lat_max) isr_lat_max = avr->cycle - isr_pending;
+        isr_pending = 0;
     } else if (isr_start) {
         uint64_t d = avr->cycle - isr_start;
         isr_n++; isr_sum += d;
@@ -211,9 +226,11 @@ static void on_isr(struct avr_irq_t *irq, uint32_t value, void *param) {
 }
 
 static void on_enable_pin(struct avr_irq_t *irq, uint32_t value, void *param) {
-    (void)irq; (void)value; (void)param;
     en_change_cycle = avr->cycle;
+    on_coil(irq, value, param);   /* the enable line gates joint 4's IN3/IN4 */
 }
+
+static void hx_dout(int level) { set_input('C', 3, level); }
 
 static uint64_t rx_isr_start, rx_isr_max;
 static void on_rx_isr(struct avr_irq_t *irq, uint32_t value, void *param) {
@@ -279,7 +296,9 @@ static void reply_status(void) {
     printf("ok cycle=%llu en=%d steps=%lld,%lld,%lld,%lld pos=%lld,%lld,%lld,%lld "
            "lim=%d%d%d abort=%d last_step=%llu pulse_min=%llu isr_n=%llu isr_sum=%llu "
            "isr_max=%llu rx=%llu rx_last=%llu tx=%llu tx_last=%llu pending=%zu power=%d tx_lost=%llu "
-           "mark_n=%llu mark_sum=%llu mark_min=%llu mark_max=%llu en_change=%llu rx_isr_max=%llu\n",
+           "mark_n=%llu mark_sum=%llu mark_min=%llu mark_max=%llu en_change=%llu rx_isr_max=%llu "
+           "hx_samples=%llu hx_reads=%llu hx_bad=%llu hx_sck_max=%llu hx_pd=%llu hx_last_read=%llu "
+           "isr_lat_max=%llu\n",
            (unsigned long long)avr->cycle, enabled_pin(), steps[0], steps[1], steps[2], steps[3],
            pos[0], pos[1], pos[2], pos[3], limit_closed(0), limit_closed(1), limit_closed(2),
            circuit_open(), (unsigned long long)last_step_cycle,
@@ -293,7 +312,10 @@ static void reply_status(void) {
            (unsigned long long)mark_sum,
            (unsigned long long)(mark_min == UINT64_MAX ? 0 : mark_min),
            (unsigned long long)mark_max, (unsigned long long)en_change_cycle,
-           (unsigned long long)rx_isr_max);
+           (unsigned long long)rx_isr_max, (unsigned long long)hx711.samples,
+           (unsigned long long)hx711.reads, (unsigned long long)hx711.bad,
+           (unsigned long long)hx711.sck_high_max, (unsigned long long)hx711.powerdowns,
+           (unsigned long long)hx711.last_read, (unsigned long long)isr_lat_max);
 }
 
 static int run_cycles(uint64_t n);
@@ -357,7 +379,24 @@ static int command(char *line) {
         set_input('C', 1, !hold_pressed);
         set_input('C', 2, !resume_pressed);
         update_limits();
+        hx711_after_reset();
         printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
+    } else if (!strcmp(cmd, "hx711") && a1) {
+        long v = strtol(a1, NULL, 0);
+        if (v < -0x800000L || v > 0x7FFFFFL) {
+            printf("err hx711 counts out of the 24-bit range: %s\n", a1);
+        } else {
+            hx711.value = (int32_t)v;
+            printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
+        }
+    } else if (!strcmp(cmd, "hx711_mode") && a1) {
+        int m = !strcmp(a1, "ok") ? HX_OK : !strcmp(a1, "dead") ? HX_DEAD : !strcmp(a1, "stuck") ? HX_STUCK : -1;
+        if (m < 0) {
+            printf("err hx711_mode ok|dead|stuck, found %s\n", a1);
+        } else {
+            hx711_set_mode(m);
+            printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
+        }
     } else if (!strcmp(cmd, "run") && a1) {
         if (!run_cycles(strtoull(a1, NULL, 10))) return 0;
         printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
@@ -416,7 +455,8 @@ static int command(char *line) {
         mark_min = UINT64_MAX;
         printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
     } else if (!strcmp(cmd, "stats_reset")) {
-        isr_n = isr_sum = isr_max = rx_isr_max = 0;
+        isr_n = isr_sum = isr_max = rx_isr_max = isr_lat_max = 0;
+        hx711_stats_reset();
         pulse_min = UINT64_MAX;
         mark_t0 = mark_n = mark_sum = mark_max = 0;
         mark_min = UINT64_MAX;
@@ -630,10 +670,10 @@ int main(int argc, char **argv) {
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 0), on_enable_pin, NULL);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 4), on_coil, NULL);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 5), on_coil, NULL);
-    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('C'), 3), on_coil, NULL);
-    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('C'), 4), on_coil, NULL);
     avr_irq_register_notify(avr_get_interrupt_irq(avr, VEC_TIMER1_COMPA) + AVR_INT_IRQ_RUNNING,
                             on_isr, NULL);
+    avr_irq_register_notify(avr_get_interrupt_irq(avr, VEC_TIMER1_COMPA) + AVR_INT_IRQ_PENDING,
+                            on_isr_pending, NULL);
     avr_irq_register_notify(avr_get_interrupt_irq(avr, VEC_USART_RX) + AVR_INT_IRQ_RUNNING,
                             on_rx_isr, NULL);
     update_estop();         /* e-stop circuit closed */
@@ -642,6 +682,7 @@ int main(int argc, char **argv) {
     set_input('C', 1, 1);   /* buttons released */
     set_input('C', 2, 1);
     update_limits();
+    hx711_attach(avr, 'C', 4, hx_dout);   /* PD_SCK A4 (PC4), DOUT A3 (PC3) */
 
     printf("pty %s\n", slave);
     fflush(stdout);

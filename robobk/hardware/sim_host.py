@@ -27,10 +27,10 @@ import tty
 
 from .errors import SimulatorError
 from .frames import Ack, EventMessage, FrameDecoder, Nak, decode_message, encode_command, encode_frame
-from .protocol_gen import WATCHDOG_MS, Command, Config, Event
+from .protocol_gen import CONFIG_DEFAULT, WATCHDOG_MS, Command, Config, Event
 from .sim import F_CPU
 
-__all__ = ["SteppedHost", "estop_latency_sweep", "MS"]
+__all__ = ["SteppedHost", "estop_latency_sweep", "contact_halt_sweep", "newtons_to_counts", "MS"]
 
 MS = F_CPU // 1000   # cycles per millisecond
 
@@ -182,6 +182,64 @@ def estop_latency_sweep(sim, offsets_us, speed: int = 20000, accel: int = 200000
                         "drives_off": not s2.enabled,
                         "acked": any(isinstance(m, Ack) and m.seq == seq and m.command == Command.ESTOP
                                      for m in host.messages)})
+            host.messages.clear()
+        return out
+    finally:
+        host.close()
+
+
+def newtons_to_counts(newtons: float, tare: int = CONFIG_DEFAULT[Config.LOAD_TARE][0],
+                      scale: int = CONFIG_DEFAULT[Config.LOAD_SCALE][0]) -> int:
+    """The HX711 reading (counts) of a force in N on the spoon's cell, positive = pressing down,
+    for a cell with ``tare`` and ``scale`` (counts per N; the firmware's defaults)."""
+    return max(-0x7FFFFF, min(0x7FFFFE, round(tare + newtons * scale)))
+
+
+def contact_halt_sweep(sim, phases_ms, newtons: float, speed: int = 4000, accel: int = 40000,
+                       steps: int = 2400) -> list[dict]:
+    """A contact force on the spoon's cell at chosen moments of a move, and what it stopped.
+
+    For each ``phases_ms`` entry: reset the alarm, enable, home, start a ``steps``-step move of
+    J1-J3 at ``speed``/``accel`` (its ramps take ``speed / accel`` s), run that many ms into it
+    (during the ramp up, the cruise or the ramp down) and set the HX711's reading to
+    ``newtons``.  Returns one dict per phase: ``last_pulse_ms`` (the force's onset to the last
+    step pulse; 0 when none came after it), ``drives_off_ms`` (onset to the enable pin going
+    off), ``pulses_after`` (pulses from 20 to 40 ms after the onset: must be 0), ``moving``
+    (pulses came in the 5 ms before the onset), ``drives_off`` and ``alarm`` (STATUS after)."""
+    host = SteppedHost(sim)
+    try:
+        for ax in range(4):
+            _ok(host.command(Command.SET_CONFIG, Config.MAX_SPEED, ax, speed), "MAX_SPEED")
+            _ok(host.command(Command.SET_CONFIG, Config.ACCEL, ax, accel), "ACCEL")
+        for ax in range(3):
+            _ok(host.command(Command.SET_CONFIG, Config.HOMING_SPEED, ax, 5000), "HOMING_SPEED")
+        out = []
+        for ph in phases_ms:
+            sim.ctl(f"hx711 {newtons_to_counts(0.0)}")
+            host.run(20 * MS)                       # a sample without the force
+            host.command(Command.RESET_ALARM)
+            _ok(host.command(Command.ENABLE), "ENABLE")
+            _ok(host.command(Command.HOME, 0x0F), "HOME")
+            host.wait_event(Event.HOMED)
+            pos = _ok(host.command(Command.STATUS), "STATUS").fields
+            _ok(host.command(Command.MOVE, *(pos[f"pos{i}"] + (steps if i < 3 else 0) for i in range(4)), 0),
+                "MOVE")
+            host.run(int((ph - 5) * MS))
+            before = sum(sim.status().steps)
+            host.run(5 * MS)
+            onset = int(sim.ctl(f"hx711 {newtons_to_counts(newtons)}")["cycle"])
+            moving = sum(sim.status().steps) > before
+            host.run(20 * MS)
+            s1 = sim.status()
+            host.run(20 * MS)
+            s2 = sim.status()
+            st = _ok(host.command(Command.STATUS), "STATUS").fields
+            ms = lambda c: round(c * 1000 / F_CPU, 3)  # noqa: E731
+            out.append({"phase_ms": ph, "moving": moving,
+                        "last_pulse_ms": ms(max(0, s2.last_step - onset)),
+                        "drives_off_ms": ms(int(s2.raw["en_change"]) - onset),
+                        "pulses_after": sum(s2.steps) - sum(s1.steps),
+                        "drives_off": not s2.enabled, "alarm": st["alarm"]})
             host.messages.clear()
         return out
     finally:

@@ -2,10 +2,20 @@
 #include "command.h"
 #include "config.h"
 #include "homing.h"
+#include "loadcell.h"
 #include "motion.h"
 #include "protocol_gen.h"
 #include "safety.h"
 #include "stepper.h"
+
+#ifdef __AVR__
+#include <avr/pgmspace.h>
+#define FLASH PROGMEM
+#else
+#include <string.h>
+#define FLASH
+#define memcpy_P memcpy
+#endif
 
 typedef uint8_t (*Handler)(const uint8_t *a, uint8_t *out, uint8_t *out_len);
 
@@ -48,6 +58,8 @@ static uint8_t c_status(const uint8_t *, uint8_t *o, uint8_t *n) {
                         safety_input_flags());
     r.queue = planner.depth();
     r.free = (uint8_t)(RBK_MOVE_QUEUE - planner.q_count);
+    r.load_mn = loadcell_mn();
+    r.load_seq = loadcell_seq();
     *n = rbk_pack_status_reply(o, &r);
     return 0;
 }
@@ -137,7 +149,8 @@ static uint8_t c_save_config(const uint8_t *, uint8_t *, uint8_t *) {
     return 0;
 }
 
-static const Entry table[] = {
+/* in flash (RAM is the Uno's scarcest resource): read an entry with entry() */
+static const Entry table[] FLASH = {
     {RBK_CMD_PING, RBK_CMD_PING_ARGS_LEN, c_ping},
     {RBK_CMD_STATUS, RBK_CMD_STATUS_ARGS_LEN, c_status},
     {RBK_CMD_HOME, RBK_CMD_HOME_ARGS_LEN, c_home},
@@ -156,9 +169,11 @@ uint8_t command_dispatch(uint8_t cmd, const uint8_t *args, uint8_t n, uint8_t *o
                          uint8_t *out_len) {
     *out_len = 0;
     for (uint8_t i = 0; i < sizeof(table) / sizeof(table[0]); i++) {
-        if (table[i].code != cmd) continue;
-        if (n != table[i].args_len) return RBK_ERR_ARGS;
-        return table[i].fn(args, out, out_len);
+        Entry e;
+        memcpy_P(&e, &table[i], sizeof e);
+        if (e.code != cmd) continue;
+        if (n != e.args_len) return RBK_ERR_ARGS;
+        return e.fn(args, out, out_len);
     }
     return RBK_ERR_UNKNOWN;
 }

@@ -7,6 +7,7 @@
 #include <avr/wdt.h>
 #include "config.h"
 #include "homing.h"
+#include "loadcell.h"
 #include "motion.h"
 #include "outbox.h"
 #include "protocol.h"
@@ -25,6 +26,7 @@ void fw_setup(void) {
     stepper_init();
     serial_init(RBK_BAUD);
     safety_init();
+    loadcell_init();
     protocol_init();
     motion_config_changed();
     motion_resync();

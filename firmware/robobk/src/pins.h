@@ -7,7 +7,12 @@
  * resume A2 (PC2).  Motor-power contactor feedback A5 (PC5): its auxiliary NC contact to GND,
  * so low = contactor released (motor power off), high = energised (or the wire cut).
  * Joint 4 (28BYJ-48 on a ULN2003) moved off the seed's pins 9-11, which are the shield's
- * limit inputs: IN1 D12 (PB4), IN2 D13 (PB5), IN3 A3 (PC3), IN4 A4 (PC4).
+ * limit inputs: IN1 D12 (PB4), IN2 D13 (PB5); IN3 and IN4 are their complements, made by a
+ * 74HC02 gated by the enable line (IN3 = NOR(D12, D8), IN4 = NOR(D13, D8)): two-phase full
+ * steps always have IN3 = !IN1 and IN4 = !IN2, and with the drivers disabled (D8 high) both
+ * gates give 0.  That frees A3 and A4 for the spoon's load cell amplifier (HX711): DOUT on
+ * A3 (PC3, input with pull-up: an unplugged amplifier reads "not ready" for good), PD_SCK on
+ * A4 (PC4, output, low at rest).
  */
 #ifndef ROBOBK_PINS_H
 #define ROBOBK_PINS_H
@@ -40,7 +45,12 @@
 #define POWER_BIT   5            /* A5: contactor feedback, high = motor power on */
 #define IN_PULLUPS  ((1 << ABORT_BIT) | (1 << HOLD_BIT) | (1 << RESUME_BIT) | (1 << POWER_BIT))
 
-#define J4B_MASK    ((1 << 4) | (1 << 5))   /* IN1 D12 = PB4, IN2 D13 = PB5 */
-#define J4C_MASK    ((1 << 3) | (1 << 4))   /* IN3 A3 = PC3, IN4 A4 = PC4 */
+#define J4B_MASK    ((1 << 4) | (1 << 5))   /* IN1 D12 = PB4, IN2 D13 = PB5 (IN3, IN4: 74HC02) */
+
+#define HX_PORT     PORTC
+#define HX_PIN      PINC
+#define HX_DDR      DDRC
+#define HX_DOUT_BIT 3            /* A3: HX711 DOUT, low = a sample is ready */
+#define HX_SCK_BIT  4            /* A4: HX711 PD_SCK; high > 60 us powers the chip down */
 
 #endif

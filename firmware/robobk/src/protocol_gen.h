@@ -4,9 +4,9 @@
 
 #include <stdint.h>
 
-#define RBK_PROTOCOL_VERSION               3
-#define RBK_PROTOCOL_HASH                  0xF9571609UL
-#define RBK_FIRMWARE_VERSION               0x0300
+#define RBK_PROTOCOL_VERSION               4
+#define RBK_PROTOCOL_HASH                  0x318A49F5UL
+#define RBK_FIRMWARE_VERSION               0x0400
 #define RBK_F_CPU                          16000000UL
 #define RBK_BAUD                           115200UL
 #define RBK_WATCHDOG_MS                    250
@@ -26,15 +26,18 @@
 #define RBK_LIMIT_DEBOUNCE_MS              4
 #define RBK_CONTACTOR_SETTLE_MS            60
 #define RBK_INPUT_DEBOUNCE_MS              20
+#define RBK_LOADCELL_HZ                    80
+#define RBK_LOADCELL_TIMEOUT_MS            60
+#define RBK_LOADCELL_STARTUP_MS            400
 #define RBK_EEPROM_MAGIC                   0x5242
-#define RBK_EEPROM_LAYOUT                  1
+#define RBK_EEPROM_LAYOUT                  2
 
 #define RBK_CMD_PING                       0x01
 #define RBK_CMD_PING_ARGS_LEN              0
 #define RBK_CMD_PING_REPLY_LEN             9
 #define RBK_CMD_STATUS                     0x02
 #define RBK_CMD_STATUS_ARGS_LEN            0
-#define RBK_CMD_STATUS_REPLY_LEN           22
+#define RBK_CMD_STATUS_REPLY_LEN           25
 #define RBK_CMD_HOME                       0x03
 #define RBK_CMD_HOME_ARGS_LEN              1
 #define RBK_CMD_HOME_REPLY_LEN             0
@@ -115,6 +118,8 @@
 #define RBK_ALARM_HOMING_FAILED            5
 #define RBK_ALARM_CONTACTOR                6
 #define RBK_ALARM_CONFIG                   7
+#define RBK_ALARM_CONTACT                  8
+#define RBK_ALARM_LOADCELL                 9
 
 #define RBK_CONFIG_VALID                   0
 #define RBK_CONFIG_BLANK                   1
@@ -170,7 +175,19 @@
 #define RBK_CFG_JUNCTION_DV_MIN            0L
 #define RBK_CFG_JUNCTION_DV_MAX            5000L
 #define RBK_CFG_JUNCTION_DV_DEFAULT        {40, 40, 40, 20}
-#define RBK_CFG_COUNT                      11
+#define RBK_CFG_LOAD_TARE                  11
+#define RBK_CFG_LOAD_TARE_MIN              -8388608L
+#define RBK_CFG_LOAD_TARE_MAX              8388607L
+#define RBK_CFG_LOAD_TARE_DEFAULT          {0, 0, 0, 0}
+#define RBK_CFG_LOAD_SCALE                 12
+#define RBK_CFG_LOAD_SCALE_MIN             1000L
+#define RBK_CFG_LOAD_SCALE_MAX             2000000L
+#define RBK_CFG_LOAD_SCALE_DEFAULT         {213850, 213850, 213850, 213850}
+#define RBK_CFG_CONTACT_LIMIT              13
+#define RBK_CFG_CONTACT_LIMIT_MIN          500L
+#define RBK_CFG_CONTACT_LIMIT_MAX          20000L
+#define RBK_CFG_CONTACT_LIMIT_DEFAULT      {4000, 4000, 4000, 4000}
+#define RBK_CFG_COUNT                      14
 
 /* Field codecs: little-endian, as on the wire (after the type byte). */
 
@@ -202,8 +219,10 @@ typedef struct {
     uint8_t queue;
     uint8_t free;
     int32_t pos[4];
+    int16_t load_mn;
+    uint8_t load_seq;
 } RbkStatusReply;
-/* writes 22 bytes; returns 22 */
+/* writes 25 bytes; returns 25 */
 static inline uint8_t rbk_pack_status_reply(uint8_t *b, const RbkStatusReply *v) {
     b[0] = (uint8_t)((uint32_t)v->state >> 0);
     b[1] = (uint8_t)((uint32_t)v->alarm >> 0);
@@ -227,7 +246,10 @@ static inline uint8_t rbk_pack_status_reply(uint8_t *b, const RbkStatusReply *v)
     b[19] = (uint8_t)((uint32_t)v->pos[3] >> 8);
     b[20] = (uint8_t)((uint32_t)v->pos[3] >> 16);
     b[21] = (uint8_t)((uint32_t)v->pos[3] >> 24);
-    return 22;
+    b[22] = (uint8_t)((uint32_t)v->load_mn >> 0);
+    b[23] = (uint8_t)((uint32_t)v->load_mn >> 8);
+    b[24] = (uint8_t)((uint32_t)v->load_seq >> 0);
+    return 25;
 }
 
 typedef struct {

@@ -5,6 +5,7 @@
 #include <util/atomic.h>
 #include "config.h"
 #include "homing.h"
+#include "loadcell.h"
 #include "motion.h"
 #include "outbox.h"
 #include "pins.h"
@@ -17,6 +18,8 @@ static uint8_t alarm;
 static uint8_t contactor_bad;    /* the feedback disagrees with the e-stop circuit right now */
 static uint32_t contactor_since;
 static uint8_t buttons, button_cnt[2];
+static uint8_t contact;          /* |load| beyond CONTACT_LIMIT in the last sample */
+static uint8_t lc_reported;      /* LOADCELL reported for the current failure */
 
 void safety_init(void) {
     /* Timer2 CTC, prescaler 64, 250 counts: 1 kHz */
@@ -100,6 +103,32 @@ static void check_contactor(uint32_t now) {
     }
 }
 
+/* The spoon's load cell: a force beyond CONTACT_LIMIT halts the steps and turns the drivers
+ * off at once (within the pass that reads the sample), latched as CONTACT; a dead amplifier
+ * latches LOADCELL.  Both refuse RESET_ALARM while they last; with another alarm latched
+ * they are still reported (once per episode). */
+static void check_loadcell(uint32_t now) {
+    uint8_t fresh = loadcell_poll(now);
+    if (loadcell_health() != LOADCELL_OK) {
+        contact = 0;
+        if (lc_reported) return;
+        lc_reported = 1;
+        if (alarm) queue_alarm_event(RBK_ALARM_LOADCELL);
+        else safety_latch(RBK_ALARM_LOADCELL);
+        return;
+    }
+    lc_reported = 0;
+    if (!fresh) return;
+    int16_t f = loadcell_mn();
+    uint8_t over = (f < 0 ? -(int32_t)f : f) > cfg[RBK_CFG_CONTACT_LIMIT][0];
+    if (over && !contact) {
+        stepper_halt_now(RBK_ALARM_CONTACT, 1);   /* drivers off even under another alarm */
+        if (alarm) queue_alarm_event(RBK_ALARM_CONTACT);
+        else safety_latch(RBK_ALARM_CONTACT);
+    }
+    contact = over;
+}
+
 /* Hold (A1) and resume (A2): debounced presses become HOLD and RESUME events. */
 static void check_buttons(void) {
     static uint32_t last;
@@ -137,6 +166,7 @@ void safety_poll(void) {
     pin_prev = pin;
     if (pressed && alarm && alarm != RBK_ALARM_ESTOP_PIN) queue_alarm_event(RBK_ALARM_ESTOP_PIN);
     check_contactor(now);
+    check_loadcell(now);
     check_buttons();
     if (config_state() == RBK_CONFIG_CORRUPT || config_state() == RBK_CONFIG_FOREIGN)
         safety_latch(RBK_ALARM_CONFIG);
@@ -145,6 +175,7 @@ void safety_poll(void) {
 
 uint8_t safety_reset(void) {
     if (stepper_abort_pin() || contactor_bad == 2) return RBK_ERR_ALARM;
+    if (contact || loadcell_health() != LOADCELL_OK) return RBK_ERR_ALARM;
     if (config_state() == RBK_CONFIG_CORRUPT || config_state() == RBK_CONFIG_FOREIGN)
         return RBK_ERR_ALARM;   /* SAVE_CONFIG a valid configuration first */
     if (!alarm && !stepper_halt) return 0;   /* nothing latched: keep the homing */

@@ -2,6 +2,7 @@
 #include "stepper.h"
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/pgmspace.h>
 #include <util/atomic.h>
 #include "pins.h"
 #include "protocol_gen.h"
@@ -28,19 +29,18 @@ static volatile uint8_t home_mode, home_active, guard, enabled, invert;
 static uint8_t lim_cnt[3];
 static volatile uint8_t lim_state;   /* debounced limit inputs, bit 0..2 = X, Y, Z */
 
-/* 28BYJ-48 two-phase full steps, IN1..IN4 = 1100, 0110, 0011, 1001 */
-static const uint8_t j4b[4] = {_BV(4) | _BV(5), _BV(5), 0, _BV(4)};
-static const uint8_t j4c[4] = {0, _BV(3), _BV(3) | _BV(4), _BV(4)};
+/* 28BYJ-48 two-phase full steps, IN1..IN4 = 1100, 0110, 0011, 1001: the firmware drives IN1
+ * and IN2, the 74HC02 makes IN3 = !IN1 and IN4 = !IN2 while the enable line (same port) is
+ * low.  Enable and coils change in one PORTB write, so no other coil pattern ever appears. */
+static const uint8_t j4b_tab[4] PROGMEM = {_BV(4) | _BV(5), _BV(5), 0, _BV(4)};
+static inline uint8_t j4b(uint8_t p) { return pgm_read_byte(&j4b_tab[p]); }
 
 static inline void j4_write(uint8_t p) {
-    PORTB = (uint8_t)((PORTB & ~J4B_MASK) | j4b[p]);
-    PORTC = (uint8_t)((PORTC & ~J4C_MASK) | j4c[p]);
+    PORTB = (uint8_t)((PORTB & ~J4B_MASK) | j4b(p));
 }
 
 static inline void drivers_off(void) {
-    EN_PORT |= _BV(EN_BIT);
-    PORTB &= (uint8_t)~J4B_MASK;
-    PORTC &= (uint8_t)~J4C_MASK;
+    PORTB = (uint8_t)((PORTB | _BV(EN_BIT)) & ~J4B_MASK);   /* EN_PORT is PORTB */
     enabled = 0;
 }
 
@@ -57,7 +57,6 @@ void stepper_init(void) {
     EN_PORT |= _BV(EN_BIT);                 /* disabled before the pin becomes an output */
     EN_DDR |= _BV(EN_BIT);
     DDRB |= J4B_MASK;
-    DDRC |= J4C_MASK;
     LIMIT_PORT |= LIMIT_MASK;               /* pull-ups: an NC switch holds its input low */
     IN_PORT |= IN_PULLUPS;
     seg_ring.clear();
@@ -153,8 +152,7 @@ ISR(TIMER1_COMPA_vect) {
 void stepper_enable(uint8_t on) {
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
         if (on) {
-            EN_PORT &= (uint8_t)~_BV(EN_BIT);
-            j4_write(j4_phase);
+            PORTB = (uint8_t)((PORTB & ~(J4B_MASK | _BV(EN_BIT))) | j4b(j4_phase));
             enabled = 1;
         } else {
             drivers_off();
