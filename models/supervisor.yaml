@@ -83,6 +83,12 @@ feeding:
     max_residual_px: 8.0       # a view this far from the triangulated mouth: refused
     gate_sigma: 3.0            # triangulated and eye-spacing mouths this many sigma apart: refused
     retries: 1                 # a refused set is viewed again this many times before the pause
+  load:                        # the spoon's load cell decides (robobk.feeding.load)
+    portion_min_g: 5.0         # u3: the scoop weighs at least this (a portion is ~10 g); less:
+                               # scoop again (scoop_retries), then pause and ask (u10)
+    bite_drop_g: 4.0           # u6: held at the mouth, the load falls this far below its peak
+                               # (at most portion_min_g, so the smallest accepted portion counts)
+    samples: 3                 # fresh 80 Hz samples averaged for each decision (37.5 ms)
 
 # Runtime safety properties P10-P13 (shared/spec/feeding-net.md), checked by the plant at every
 # simulation step (read by robobk.safety.load_safety_limits); a breach fails the run.
@@ -100,3 +106,6 @@ safety:
   # bowl is refused until it is re-verified and these are re-made
   spoon_geometry_sha256: df9347898f8442d7488a3b813b3b1b711bc61188647ab154663fe8eb6a602790
   spoon_bowl_reach_mm: 23.8
+  contact_limit_n: 4.0         # the spoon's load cell: |force| beyond this is a contact: the
+                               # firmware halts (alarm CONTACT, its CONTACT_LIMIT), the Drake plant
+                               # too, and the meal stops (u8); 0.5..4 N (docs/safety-case.md)

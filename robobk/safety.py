@@ -56,6 +56,9 @@ VERIFIED_NEAR_FACE_M = 0.10
 VERIFIED_MAX_SPEED_NEAR_FACE_MPS = 0.05
 VERIFIED_KEEPOUT_M = 0.02
 VERIFIED_SPEED_TOL_MPS = 1e-4
+#: the spoon's contact force limit the safety case argues for (docs/safety-case.md, "Contact
+#: at the face"): the firmware's CONTACT_LIMIT and the Drake plant's cell halt beyond it
+VERIFIED_CONTACT_LIMIT_N = 4.0
 #: The approach as verified (models/scenario.yaml, the campaign): from in front of the face,
 #: within this cone; the head's motion towards the waiting spoon at least 12 mm (safety case
 #: H1: a head swaying 6 mm each way); the approach goes on without the face for at most
@@ -89,6 +92,9 @@ class SafetyLimits:
     speed_tol_mps: Annotated[float, Field(ge=0, le=VERIFIED_SPEED_TOL_MPS)] = 1e-4
     spoon_geometry_sha256: str = VERIFIED_SPOON_GEOMETRY_SHA256
     spoon_bowl_reach_mm: Annotated[float, Field(gt=0, le=200.0)] = VERIFIED_SPOON_BOWL_REACH_MM
+    # the spoon's load cell: |force| beyond this is a contact (halt, drives off, u8); sent to
+    # the firmware as CONTACT_LIMIT (whose range, 0.5..20 N, holds this one)
+    contact_limit_n: Annotated[float, Field(ge=0.5, le=VERIFIED_CONTACT_LIMIT_N)] = VERIFIED_CONTACT_LIMIT_N
 
     def __post_init__(self):
         for k in ("estop_bound_s", "pitch_tol_deg", "near_face_m", "max_speed_near_face_mps",

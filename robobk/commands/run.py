@@ -154,7 +154,7 @@ def run(args) -> int:
             perception = CameraPerception(Vision(camera_model, vparams, arm),
                                           bowl_W=getattr(twin, "bowl_W", None), arm=arm)
         # every file and option has been read and checked: now the port is opened
-        plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin)
+        plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin, limits=plan.limits)
     except BaseException:
         if source is not None:
             source.close()

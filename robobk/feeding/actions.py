@@ -16,14 +16,15 @@ action                       place   what it does, and the signal it offers
 ``search_food``              X1      look at the bowl (``look_at_bowl``, through ``via_deg`` when
                                      quicker); food seen → ``food_located``
 ``move_to_bowl``             X2      over the bowl, dip into the food at this bite's pick pose → ``u2``
-``scoop``                    X3      drag and lift level to ``ready_to_pick``; loaded → ``u3``
+``scoop``                    X3      drag and lift level to ``ready_to_pick``; weighed loaded → ``u3``
+                                     (too little: again, then ``u10``; :mod:`robobk.feeding.load`)
 ``search_face``              X4      to ``detect`` (through ``via_deg`` when quicker), sweep J1 ±5°,
                                      ±15°…; IBVS on J1/J2
                                      (J4 keeps the spoon level); centred ≤ 20 px for 3 s → ``u4``
 ``approach_mouth``           X5      to the approach start, then a straight line at reduced speed
                                      to the stand-off → ``u5``; the face lost where the camera
                                      should see it → stop, ``u10`` (pause)
-``hold_for_bite``            X6      hold still; the person takes the food → ``u6``
+``hold_for_bite``            X6      hold still; the load drops (the person took the food) → ``u6``
 ``retract``                  X7      straight back to the approach start; more bites → ``u7``,
                                      else ``u10``
 ``emergency_stop``           X8      halt, drives off (the supervisor also calls ``estop``)
@@ -47,6 +48,7 @@ from ..motion import JointTrajectory, cartesian_line, trapezoid
 from ..config.urdf import spoon_bowl_reach
 from ..supervisor.core import Action
 from ..vision.triangulate import PlacementParams
+from .load import LoadParams, Weigh, cell_of
 
 __all__ = ["FeedingParams", "Meal", "feeding_actions", "load_feeding_params", "spoon_bowl_reach",
            "ACTION_PLACES", "MOTION_ACTIONS"]
@@ -98,6 +100,7 @@ class FeedingParams:
     # placement plus the calibration's residual; the pre-run stand-off check adds it to its sum
     placement_error_mm: Annotated[float, Field(gt=0, le=50.0)] = 10.0
     placement: PlacementParams = field(default_factory=PlacementParams)
+    load: LoadParams = field(default_factory=LoadParams)
 
     def __post_init__(self):
         for k in ("ibvs_gain_rad_per_px", "ibvs_period_s", "centred_px", "sweep_dwell_s",
@@ -308,6 +311,7 @@ class MoveToBowl(_Moves):
 class Scoop(_Moves):
     def plan(self, ctx):
         self._tries = 0
+        self._weigh = None
         return self._scoop()
 
     def _scoop(self):
@@ -328,10 +332,29 @@ class Scoop(_Moves):
         return [drag, self.to_pose("ready_to_pick")]
 
     def done(self, ctx):
-        # only a sensor that can tell (the simulated one) says the spoon came up empty;
-        # the camera does not see the spoon, so on it a scoop counts as loaded
+        read = cell_of(ctx.plant)
+        if read is not None:          # weigh the spoon (tick), then decide
+            self._weigh = Weigh(read, self.meal.params.load.samples)
+            return
+        # without a load cell only a sensor that can tell (the simulated one) says the spoon
+        # came up empty; the camera does not see the spoon, so on it a scoop counts as loaded
         sensed = getattr(self.meal.perception, "spoon_loaded", None)
         loaded = None if sensed is None else sensed(ctx.plant.camera_frame())
+        self._decide(ctx, loaded)
+
+    def tick(self, ctx):
+        w = getattr(self, "_weigh", None)
+        if w is None or self.moving:
+            return
+        g = w.step()
+        if g is None:                 # not enough samples yet, or a dead cell (its fault: u8)
+            return
+        self._weigh = None
+        self._decide(ctx, g >= self.meal.params.load.portion_min_g, load_g=round(g, 2))
+
+    def _decide(self, ctx, loaded, **why):
+        if why:
+            why["by"] = "load"
         if loaded is False and self._tries < self.meal.params.scoop_retries:
             self._tries += 1
             self.meal.scoops += 1
@@ -340,10 +363,10 @@ class Scoop(_Moves):
             self._next(ctx)
             return
         if loaded is False:
-            ctx.emit("u10", reason="nothing on the spoon")
+            ctx.emit("u10", reason="nothing on the spoon", **why)
             return
         self.meal.scoops += 1
-        ctx.emit("u3")
+        ctx.emit("u3", **why)
 
 
 class SearchFace(_Moves):
@@ -538,14 +561,34 @@ class ApproachMouth(_Moves):
 
 
 class HoldForBite(Action):
+    """Hold still; with a load cell the bite is the load falling ``bite_drop_g`` below the
+    most the hold has read; without one, the plant's ``bite_taken`` (a button on the arm)."""
+
     def __init__(self, meal):
         self.meal = meal
+        self._weigh = None
+
+    def start(self, ctx):
+        read = cell_of(ctx.plant)
+        self._weigh = None if read is None else Weigh(read, self.meal.params.load.samples)
+
+    def tick(self, ctx):
+        w = self._weigh
+        if w is None:
+            return
+        g = w.step()
+        if g is not None and g <= w.peak_g - self.meal.params.load.bite_drop_g:
+            self._weigh = None
+            self._bite(ctx, by="load", load_g=round(g, 2), held_g=round(w.peak_g, 2))
 
     def on_plant_event(self, ctx, ev):
-        if ev.name == "bite_taken":
-            self.meal.bites_delivered += 1
-            self.meal.bite_times.append(ctx.now())
-            ctx.emit("u6", bite=self.meal.bites_delivered)
+        if ev.name == "bite_taken" and self._weigh is None and cell_of(ctx.plant) is None:
+            self._bite(ctx, by="plant")
+
+    def _bite(self, ctx, **why):
+        self.meal.bites_delivered += 1
+        self.meal.bite_times.append(ctx.now())
+        ctx.emit("u6", bite=self.meal.bites_delivered, **why)
 
 
 class Retract(_Moves):

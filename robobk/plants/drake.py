@@ -22,6 +22,13 @@ Checks at every step
     the supervisor's place through
     :meth:`DrakePlant.observe_place`; the first breach of each raises
     ``safety_violation`` (which the supervisor maps to u8).
+The spoon's load cell
+    :meth:`DrakePlant.load_reading` is what the cell under the spoon mount reads
+    (:class:`robobk.plants.loadcell.SimulatedCell`): the food's weight while the spoon is
+    loaded, less the push of a contact — the spoon bowl's penetration into another body,
+    from SceneGraph's contact results, times ISO/TS 15066's face stiffness.  As the
+    firmware does, a force beyond ``safety.contact_limit_n`` halts the arm, turns the drives
+    off and raises ``fault`` (code ``CONTACT``).
 Time
     Simulated; :meth:`advance` integrates as fast as the machine allows.
 """
@@ -37,6 +44,7 @@ from ..sim.person import PersonScript, PersonState
 from ..safety import SafetyLimits, SafetyMonitor, Sample, load_safety_limits
 from .base import CameraFrame, PlantEvent, SimulatedDrives
 from .drake_diagram import FAR_CLIP_M, DrakePlantOptions, build_diagram, collision_pairs
+from .loadcell import FACE_STIFFNESS_N_PER_M, SimulatedCell
 
 __all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
 
@@ -104,6 +112,7 @@ class DrakePlant(SimulatedDrives):
         self.food_body = self.plant.GetBodyByName("food")
         self.caregiver_body = self.plant.GetBodyByName("caregiver")
         self.tool_body = self.plant.GetBodyByName(self.arm.tool_frame)
+        self._tool_frame_id = self.plant.GetBodyFrameIdOrThrow(self.tool_body.index())
         self._forces = MultibodyForces(self.plant)
         self._v_idx = np.array([self.plant.GetJointByName(n).velocity_start() for n in self.arm.urdf_joints])
         self._q_idx = [self.plant.GetJointByName(n).position_start() for n in self.arm.urdf_joints]
@@ -154,6 +163,12 @@ class DrakePlant(SimulatedDrives):
         self._last_check_head = None
         self.spoon_loaded = False
         self._in_food = False
+        self.cell = SimulatedCell()
+        self.contact_n = 0.0          # the spoon's contact force (penetration x stiffness)
+        self._contact_latched = False
+        self._cell_reported = False
+        if not hasattr(self, "cell_halts"):
+            self.cell_halts = True    # False for the twin of the firmware, which halts itself
         self.portions = self.options.portions
         self._spoon = spoon_position(self.q, self.arm)
         self.spoon_speed = 0.0
@@ -376,8 +391,10 @@ class DrakePlant(SimulatedDrives):
                 self._emit("collision", pairs=new[:4])
                 self._halt("collision")
             self._contacts = set(pairs)
+            self.contact_n = self._spoon_contact_n(qo)
         elif not hit:
             self._contacts = set()
+            self.contact_n = 0.0
         self._in_collision = hit
         # spoon, food, person
         spoon = spoon_position(self.q, self.arm)
@@ -388,6 +405,7 @@ class DrakePlant(SimulatedDrives):
             if name == "bite_taken":
                 self.spoon_loaded = False
             self._emit(name)
+        self._check_cell()
         pitch = float(spoon_pitch(self.q))
         mouth = self._head + self.person.mouth_offset
         if self.mouth_source is not None:           # a twin of a real arm: the detected mouth
@@ -413,6 +431,44 @@ class DrakePlant(SimulatedDrives):
         if self.viz is not None and self.t >= self._next_viz_t - 1e-12:
             self._next_viz_t += 1.0 / self.options.meshcat_rate_hz
             self.diagram.ForcedPublish(self.context)
+
+    def _spoon_contact_n(self, qo) -> float:
+        """The spoon's contact force: the deepest penetration of a tool geometry into another
+        body, times the face's stiffness (the spoon and the arm are much stiffer)."""
+        insp = qo.inspector()
+        depth = 0.0
+        for p in qo.ComputePointPairPenetration():
+            if self._tool_frame_id in (insp.GetFrameId(p.id_A), insp.GetFrameId(p.id_B)):
+                depth = max(depth, float(p.depth))
+        return depth * FACE_STIFFNESS_N_PER_M
+
+    def load_reading(self):
+        """What the spoon's load cell reads now (a :class:`~robobk.plants.loadcell.LoadReading`)."""
+        food = self.options.food_mass_kg if self.spoon_loaded else 0.0
+        return self.cell.sample(self.t, food, self.contact_n)
+
+    def _check_cell(self):
+        """As the firmware: a force beyond the contact limit halts and turns the drives off."""
+        if not self.cell_halts:
+            return
+        r = self.load_reading()
+        if not r.healthy:
+            if not self._cell_reported:
+                self._cell_reported = True
+                self._emit("fault", code="LOADCELL")
+            return
+        limit = self._limits.contact_limit_n
+        if abs(r.newtons) <= limit:
+            return
+        if not self._contact_latched:
+            self._contact_latched = True
+            self._emit("fault", code="CONTACT", force_n=round(r.newtons, 3), limit_n=limit)
+        if self._drives:
+            self.estop()
+
+    def enable_drives(self) -> None:
+        self._contact_latched = False
+        super().enable_drives()
 
     def _spoon_bowl_boxes(self):
         """The spoon bowl's collision boxes on the tool body: ``[(R_BG, p_BG, half_size)]``.

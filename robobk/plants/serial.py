@@ -44,6 +44,13 @@ Watchdog
     to the supervisor loop: it beats (on the plant's clock) only while the loop's watchdog
     holds it alive, so a hung loop lets the firmware's watchdog disable the drives.  Homing,
     parking and waiting for a stop — bounded waits in the loop's own thread — kick it.
+The spoon's load cell
+    :meth:`load_reading` is the firmware's: the force and sample counter of the last STATUS
+    (``load_mn``, ``load_seq``), unhealthy once the firmware reported LOADCELL.  The
+    firmware's own contact limit (``CONTACT_LIMIT``) is set from ``safety.contact_limit_n``;
+    its CONTACT alarm arrives as ``fault`` (code ``CONTACT``).  On the simulated firmware the
+    twin's cell (the food on its spoon, its contact force) drives the emulated HX711's
+    reading, so the firmware — not the twin — halts on a contact.
 Recovery
     After an alarm the firmware refuses to move until RESET_ALARM and HOME:
     :meth:`enable_drives` does both (the arm drives to its switches and back off).
@@ -65,6 +72,7 @@ from ..hardware.protocol_gen import CONFIG_RANGE, F_CPU, MOVE_QUEUE, MOVE_TARGET
 from ..kinematics import default_arm
 from ..motion import angles_to_steps, steps_to_angles
 from .base import JointState, PlantEvent
+from .loadcell import LoadReading
 from .serial_moves import plain_trapezoid_cruise, segment_caps
 
 __all__ = ["SerialPlant", "SerialPlantOptions", "MOVE_TARGET_MAX"]
@@ -142,12 +150,15 @@ class SerialPlant:
     options : SerialPlantOptions, optional
     twin : DrakePlant, optional
         Digital twin that mirrors the reported positions (camera, collisions, person).
+    limits : robobk.safety.SafetyLimits, optional
+        The safety thresholds (``contact_limit_n`` goes to the firmware); default the twin's,
+        else ``models/supervisor.yaml``'s.
     """
 
     n_joints = 4
 
     def __init__(self, port: str, arm=None, options: SerialPlantOptions | None = None,
-                 twin=None):
+                 twin=None, limits=None):
         self.arm = arm or default_arm()
         self.options = options or SerialPlantOptions()
         bad = self.options.problem()
@@ -161,6 +172,14 @@ class SerialPlant:
             raise RobobkError(f"SerialPlantOptions park_steps.{bad[0]}: expected {bad[1]}, "
                               f"found {bad[2]}")
         self.twin = twin
+        if limits is None:
+            from ..safety import load_safety_limits
+            limits = getattr(twin, "_limits", None) or load_safety_limits()
+        self._contact_limit_mn = int(round(limits.contact_limit_n * 1000))
+        if twin is not None:
+            twin.cell_halts = False       # the firmware halts on a contact, not its twin
+        self._cell_dead = False
+        self._hx_counts = None
         self.sim = None
         if port == "sim":
             from ..hardware.sim import SimFirmware
@@ -215,6 +234,7 @@ class SerialPlant:
     # ------------------------------------------------------------------ setup
     def _configure(self):
         o, arm = self.options, self.arm
+        self.link.command(Command.SET_CONFIG, Config.CONTACT_LIMIT, 0, self._contact_limit_mn)
         spr = np.asarray(arm.steps_per_rev, dtype=float)
         vmax = np.rint(np.asarray(arm.v_max) * spr / (2 * np.pi)).astype(int)
         amax = np.rint(np.asarray(arm.a_max) * spr / (2 * np.pi)).astype(int)
@@ -414,6 +434,13 @@ class SerialPlant:
     def camera_frame(self):
         return self.twin.camera_frame() if self.twin is not None else None
 
+    def load_reading(self) -> LoadReading:
+        """The spoon's load cell as the last STATUS reported it (see the module notes)."""
+        st = self._status or self._poll()
+        t = getattr(self, "_sample", (self.now(),))[0]
+        healthy = not self._cell_dead and st["alarm"] != Alarm.LOADCELL
+        return LoadReading(t, st["load_mn"] / 1000.0, st["load_seq"], healthy)
+
     def events(self) -> list[PlantEvent]:
         self._pump()
         out, self._events = self._events, []
@@ -481,6 +508,12 @@ class SerialPlant:
         if abs(t_new - self._twin_t) > 1.0:     # fell far behind: resynchronise
             self._twin_t = t_new
         self._twin_q = q_new
+        if self.sim is not None:              # the twin's cell drives the emulated HX711
+            from ..hardware.sim_host import newtons_to_counts
+            counts = newtons_to_counts(twin.load_reading().newtons)
+            if counts != self._hx_counts:
+                self._hx_counts = counts
+                self.sim.ctl(f"hx711 {counts}")
         # the motion above was measured before the drives changed state (a halt stops the
         # steps first): the twin's drives follow after it
         if twin.drives_enabled != drives:
@@ -613,6 +646,8 @@ class SerialPlant:
                 self._emit("limit", joint=joint, mask=f["mask"])
                 self._end_move("move_stopped", reason="limit switch")
             elif ev.kind == Event.FAULT:
+                if f["code"] == Alarm.LOADCELL:
+                    self._cell_dead = True
                 self._emit("fault", code=enum_name(Alarm, f["code"]))
                 self._end_move("move_stopped", reason="fault")
             elif ev.kind == Event.BOOT:

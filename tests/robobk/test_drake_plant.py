@@ -181,3 +181,125 @@ def test_the_food_on_the_spoon_adds_its_weight_to_the_shoulder_torque(fresh, pos
     expected = fresh.options.food_mass_kg * fresh.arm.gravity * r
     assert abs(loaded[1] - empty[1]) == pytest.approx(expected, rel=0.05)
     assert abs(loaded[0] - empty[0]) < 1e-9            # a vertical load does not turn the column
+
+
+# -- the spoon's load cell (robobk.plants.loadcell) ------------------------------------------
+def test_the_load_cell_reads_the_food_on_the_spoon_at_the_chips_rate(fresh, poses):
+    fresh.reset(poses["ready_to_pick"])
+    fresh.advance(0.04)
+    empty = fresh.load_reading()
+    assert empty.healthy and abs(empty.grams) < 1e-6
+    fresh.spoon_loaded = True
+    fresh.advance(0.1)
+    full = fresh.load_reading()
+    assert full.grams == pytest.approx(fresh.options.food_mass_kg * 1000, rel=1e-6)
+    assert full.seq - empty.seq == pytest.approx(0.1 * 80, abs=1)   # a sample per 12.5 ms
+
+
+def _spoon_at_the_mouth(plant, poses):
+    from robobk.kinematics import inverse
+
+    q = inverse(plant.mouth_W, 0.0, plant.scenario.feeding.elbow, plant.arm)
+    plant.reset(poses["home"])
+    plant.q = np.array(q, dtype=float)
+
+
+def test_a_spoon_pressed_into_the_head_is_a_contact_the_plant_halts_on(fresh, poses):
+    _spoon_at_the_mouth(fresh, poses)
+    fresh.advance(0.02)
+    faults = [e.data for e in fresh.events() if e.name == "fault"]
+    assert [f["code"] for f in faults] == ["CONTACT"], faults
+    assert faults[0]["force_n"] < -fresh._limits.contact_limit_n     # pushes the spoon up
+    assert fresh.contact_n > 0 and not fresh.drives_enabled
+
+
+def test_the_twin_of_the_firmware_leaves_the_contact_halt_to_the_firmware(fresh, poses):
+    _spoon_at_the_mouth(fresh, poses)
+    fresh.cell_halts = False
+    try:
+        fresh.advance(0.02)
+        assert not [e for e in fresh.events() if e.name == "fault"]
+        assert fresh.drives_enabled and fresh.load_reading().newtons < -4.0   # it still reads it
+    finally:
+        fresh.cell_halts = True
+
+
+def test_a_dead_cell_is_a_fault_not_a_zero(fresh, poses):
+    fresh.reset(poses["ready_to_pick"])
+    fresh.cell.dead = True
+    fresh.advance(0.05)
+    assert [e.data["code"] for e in fresh.events() if e.name == "fault"] == ["LOADCELL"]
+    assert not fresh.load_reading().healthy
+
+
+class _Sup:
+    """The supervisor as an action sees it (the component under test is the action)."""
+
+    def __init__(self, plant):
+        self.plant, self.posted = plant, []
+
+    def now(self):
+        return self.plant.now()
+
+    def post(self, signal, source=None, data=None):
+        self.posted.append((signal, dict(data or {})))
+
+
+def _scoop(plant, poses, food_kg):
+    from dataclasses import replace
+
+    from robobk.feeding.actions import Meal, Scoop, load_feeding_params
+    from robobk.supervisor.core import ActionContext
+
+    keep = plant.options
+    plant.options = replace(keep, food_mass_kg=food_kg)
+    try:
+        plant.reset(poses["pick_1"])
+        plant.advance(0.02)
+        meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=load_feeding_params(),
+                    arm=plant.arm)
+        sup = _Sup(plant)
+        ctx = ActionContext(sup, "X3", "scoop")
+        act = Scoop(meal)
+        act.start(ctx)
+        while not sup.posted and plant.now() < 30.0:
+            plant.advance(0.02)
+            for ev in plant.events():
+                act.on_plant_event(ctx, ev)
+            act.tick(ctx)
+        return sup.posted, meal
+    finally:
+        plant.options = keep
+
+
+def test_the_scoop_is_weighed_and_a_light_one_is_scooped_again_then_the_person_asked(fresh, poses):
+    posted, meal = _scoop(fresh, poses, 0.010)
+    assert posted == [("u3", {"load_g": 10.0, "by": "load"})]
+    posted, meal = _scoop(fresh, poses, 0.002)         # 2 g: under feeding.load.portion_min_g
+    assert posted == [("u10", {"reason": "nothing on the spoon", "load_g": 2.0, "by": "load"})]
+    assert meal.scoops == meal.params.scoop_retries    # scooped again each time it could
+
+
+def test_the_bite_is_the_load_falling_at_the_mouth_not_the_persons_event(fresh, poses):
+    from robobk.feeding.actions import HoldForBite, Meal, load_feeding_params
+    from robobk.plants.base import PlantEvent
+    from robobk.supervisor.core import ActionContext
+
+    fresh.reset(poses["ready_to_pick"])
+    fresh.spoon_loaded = True
+    meal = Meal(bites=1, poses=poses, scenario=fresh.scenario, params=load_feeding_params(),
+                arm=fresh.arm)
+    sup = _Sup(fresh)
+    ctx = ActionContext(sup, "X6", "hold_for_bite")
+    act = HoldForBite(meal)
+    act.start(ctx)
+    for _ in range(10):
+        fresh.advance(0.02)
+        act.tick(ctx)
+    act.on_plant_event(ctx, PlantEvent("bite_taken", fresh.now()))   # truth: scoring only
+    assert sup.posted == [] and meal.bites_delivered == 0
+    fresh.spoon_loaded = False                      # the food leaves the spoon
+    for _ in range(10):
+        fresh.advance(0.02)
+        act.tick(ctx)
+    assert sup.posted == [("u6", {"bite": 1, "by": "load", "load_g": 0.0, "held_g": 10.0})]

@@ -205,6 +205,14 @@ VERIFIED_CASES = {
                              ["supervisor.check_invariants", "expected true"]),
     "period of a second": ("supervisor.yaml", [(r"period_s: 0.02", "period_s: 1.0")],
                            ["supervisor.period_s", "P10", "at most 0.025 s", "1 s"]),
+    "a contact limit beyond the verified one": (
+        "supervisor.yaml", [(r"  contact_limit_n: 4.0 ", "  contact_limit_n: 9.0 ")],
+        ["safety.contact_limit_n", "at most 4", "9.0"]),
+    "a bite drop no portion can make": (
+        "supervisor.yaml", [(r"    bite_drop_g: 4.0 ", "    bite_drop_g: 8.0 ")],
+        ["feeding.load", "bite_drop_g (8) must be at most portion_min_g (5)"]),
+    "no load samples": ("supervisor.yaml", [(r"    samples: 3 ", "    samples: 0 ")],
+                        ["feeding.load.samples", "at least 1"]),
     "no lost check": ("supervisor.yaml", [(r"approach_lost_checks: 3", "approach_lost_checks: 0")],
                       ["feeding.approach_lost_checks", "at least 1"]),
     "negative lost checks": ("supervisor.yaml", [(r"approach_lost_checks: 3", "approach_lost_checks: -1")],

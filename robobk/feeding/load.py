@@ -1,0 +1,81 @@
+"""The meal's decisions from the spoon's load cell (:mod:`robobk.plants.loadcell`).
+
+``u3`` (the scoop is loaded) when the median of ``samples`` fresh readings after the scoop is
+at least ``portion_min_g``; too little: scoop again, up to ``feeding.scoop_retries``, then
+pause and ask the person (``u10``).  ``u6`` (the bite is taken) when, held at the mouth, the
+load falls ``bite_drop_g`` below the most the hold has read (the median of ``samples`` fresh
+readings each time, so one odd sample decides nothing).  A contact beyond the limit is the
+plants' own (the firmware's CONTACT alarm, the Drake plant's cell): ``fault`` → ``u8``.
+
+A plant without a cell (``load_reading`` missing) keeps the old decisions: the perception's
+``spoon_loaded`` and the plant's ``bite_taken``.  A plant *with* one decides from it only:
+the simulated person's ``bite_taken`` is then scoring, never a signal.
+
+Examples
+--------
+>>> from robobk.plants.loadcell import LoadReading
+>>> readings = iter([LoadReading(0.0, 0.098, 1), LoadReading(0.0125, 0.098, 1),
+...                  LoadReading(0.0125, 0.099, 2), LoadReading(0.025, 0.097, 3)])
+>>> w = Weigh(lambda: next(readings), samples=3)
+>>> [None if (g := w.step()) is None else round(g, 1) for _ in range(4)]
+[None, None, None, 10.0]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated
+
+from pydantic import Field
+
+__all__ = ["LoadParams", "Weigh", "cell_of"]
+
+
+@dataclass(frozen=True)
+class LoadParams:
+    """The load decisions (``models/supervisor.yaml``, key ``feeding.load``)."""
+
+    portion_min_g: Annotated[float, Field(gt=0, le=200.0)] = 5.0
+    bite_drop_g: Annotated[float, Field(gt=0, le=200.0)] = 4.0
+    samples: Annotated[int, Field(ge=1, le=40)] = 3
+
+    def __post_init__(self):
+        if self.bite_drop_g > self.portion_min_g:
+            # a bite of the smallest portion the scoop accepts must be seen
+            raise ValueError(f"bite_drop_g ({self.bite_drop_g:g}) must be at most "
+                             f"portion_min_g ({self.portion_min_g:g})")
+
+
+def cell_of(plant):
+    """The plant's ``load_reading`` (a callable), or ``None`` when it has no load cell.
+    (SerialPlant defines its own, from STATUS, so it never reaches its twin's.)"""
+    read = getattr(plant, "load_reading", None)
+    return read if callable(read) else None
+
+
+class Weigh:
+    """The median of the last ``samples`` fresh, healthy readings of ``read()`` (grams), once
+    there are that many (one odd sample decides nothing); ``dead`` once a reading says the
+    amplifier is dead."""
+
+    def __init__(self, read, samples: int):
+        self.read, self.samples = read, samples
+        self.values: list[float] = []
+        self.peak_g = None
+        self.dead = False
+        self._seq = None
+
+    def step(self) -> float | None:
+        r = self.read()
+        if not r.healthy:
+            self.dead = True
+            return None
+        if r.seq != self._seq:
+            self._seq = r.seq
+            self.values.append(r.grams)
+            del self.values[:-self.samples]
+        if len(self.values) < self.samples:
+            return None
+        g = sorted(self.values)[len(self.values) // 2]
+        self.peak_g = g if self.peak_g is None else max(self.peak_g, g)
+        return g
