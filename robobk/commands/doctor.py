@@ -2,6 +2,7 @@
 
 Checks the firmware's version and protocol hash, the EEPROM configuration, the e-stop
 circuit and the motor-power contactor, each limit switch, the hold and resume buttons, the
+spoon's load cell (tare with the spoon empty, scale with a ``--load-mass`` calibration mass), the
 steps per radian of every joint against the arm file, and measures ``home_steps`` by a
 guided homing; then writes the hardware file for ``robobk run --hardware FILE`` and stores
 the home positions in the firmware's EEPROM.  Each step asks the maker to act (press the
@@ -33,6 +34,8 @@ def register(subparsers) -> None:
                    help="where to write the hardware file (default hardware.yaml)")
     p.add_argument("--answers", metavar="FILE", default=None,
                    help="answers to the prompts, one line each (default: the terminal)")
+    p.add_argument("--load-mass", metavar="G", type=float, default=100.0,
+                   help="the load cell's calibration mass in grams (default 100; 10..400)")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     p.set_defaults(func=run)
 
@@ -57,6 +60,9 @@ def run(args) -> int:
         raise RobobkError(f"--write {out}: expected a file in an existing directory, found "
                           + ("a directory" if out.is_dir() else "no such directory"))
     check_writable(out, "--write")
+    if not 10.0 <= args.load_mass <= 400.0:     # (a NaN fails too) below the 4 N contact limit
+        raise RobobkError(f"--load-mass: expected 10..400 g (lighter reads too few counts, "
+                          f"heavier trips the contact limit), found {args.load_mass:g}")
     poses = load_poses(scenario=default_scenario())
     home_q = poses["home"]
     arm = default_arm()
@@ -87,7 +93,7 @@ def run(args) -> int:
         with link:
             maker = (SimMaker(sim, arm) if sim is not None and answers is None
                      else TerminalMaker(answers or sys.stdin, sys.stderr))
-            report = run_doctor(link, maker, arm, home_q, opts)
+            report = run_doctor(link, maker, arm, home_q, opts, load_mass_g=args.load_mass)
     finally:
         if sim is not None:
             sim.close()

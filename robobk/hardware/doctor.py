@@ -11,7 +11,8 @@ simulated firmware itself (``--port sim``), which is how the tests run the whole
 Checks, in order: the firmware's version and protocol hash (PING); the EEPROM
 configuration; the e-stop circuit and the motor-power contactor (pressed: circuit open,
 power off; released: closed, on); each limit switch (asserted while pressed, released
-after); the hold and resume buttons (their events); steps per radian (each joint moved by
+after); the hold and resume buttons (their events); the spoon's load cell (tared empty, scaled with
+a known mass: :mod:`robobk.hardware.doctor_load`); steps per radian (each joint moved by
 ``jog_deg`` of the arm file's steps, confirmed by the maker); and ``home_steps``, measured
 by a guided homing: with the arm in its home pose the firmware declares the home pose's
 motor steps there, then homes the switch joints, and its HOMED event reports where each
@@ -93,8 +94,9 @@ class SimMaker:
     """The maker's hands on the simulated firmware: each prompt is done through the
     harness, each question answered from the simulated arm's own step counters."""
 
-    def __init__(self, sim, arm):
+    def __init__(self, sim, arm, cell_offset: int = 0, cell_scale: float = 213850.0):
         self.sim, self.arm = sim, arm
+        self.cell_offset, self.cell_scale = cell_offset, cell_scale   # counts, counts per N
         self._pos0 = None
 
     def act(self, action: str, text: str) -> None:
@@ -109,6 +111,10 @@ class SimMaker:
             self.sim.press_button(name, state == "press")
         elif kind == "mark":            # remember the physical position (before a jog)
             self._pos0 = self.sim.status().pos
+        elif kind == "load":            # the emulated bridge: its own offset and sensitivity
+            grams = float(arg.split(":")[1]) if arg.startswith("mass:") else 0.0
+            counts = self.cell_offset + grams / 1000 * 9.80665 * self.cell_scale
+            self.sim.ctl(f"hx711 {int(round(counts))}")
         # "home_pose": the simulated arm powers up in its home pose
 
     def confirm(self, question: str, joint=None, expected_deg=None, **_) -> bool:
@@ -154,10 +160,13 @@ def _at_rest(st) -> bool:
 
 
 def run_doctor(link: Link, maker, arm, home_q, options, jog_deg: float = 10.0,
-               timeout: float = ACTION_TIMEOUT_S) -> DoctorReport:
+               timeout: float = ACTION_TIMEOUT_S, load_mass_g: float = 100.0) -> DoctorReport:
     """Run every check (see the module notes); returns the report, with the measured
     ``home_steps`` and the hardware file's content in ``report.measured``.  ``timeout``:
-    seconds the maker has for each action."""
+    seconds the maker has for each action; ``load_mass_g``: the load cell's calibration
+    mass (below the contact limit's weight, 408 g at 4 N)."""
+    from .doctor_load import calibrate_load_cell
+
     from ..motion import angles_to_steps
 
     r = DoctorReport()
@@ -212,6 +221,10 @@ def run_doctor(link: Link, maker, arm, home_q, options, jog_deg: float = 10.0,
             seen = False
         maker.act(f"button:{name},release", f"release the {name} button")
         r.check(f"{name} button", seen, f"{kind.name} event" if seen else f"no {kind.name} event")
+
+    # the spoon's load cell (drives off); a latched CONTACT/LOADCELL is cleared once it reads
+    calibrate_load_cell(link, maker, r, load_mass_g, timeout)
+    link.command(Command.RESET_ALARM, check=False)
 
     if not r.ok:
         r.check("motion", False, "not tried: the inputs above must work before the arm moves")
@@ -282,7 +295,8 @@ def _motion_checks(link, maker, arm, home_q, options, jog_deg, timeout, r, cfg_a
         link.command(Command.SET_CONFIG, Config.HOMING_DIR, 3, 0)
         link.command(Command.SAVE_CONFIG)
         saved = _wait_event(link, Event.CONFIG_SAVED, timeout).fields["ok"] == 1
-        r.check("EEPROM saved", saved, "HOME_POSITION stored in the firmware's EEPROM"
+        r.check("EEPROM saved", saved, "HOME_POSITION and the load cell's tare and scale stored "
+                "in the firmware's EEPROM"
                 if saved else "the EEPROM did not read back valid")
         if saved and cfg_alarm:
             link.command(Command.RESET_ALARM, check=False)

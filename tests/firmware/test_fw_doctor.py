@@ -11,7 +11,7 @@ from robobk.cli import main
 from robobk.config.options import load_options
 from robobk.config.poses import load_poses
 from robobk.config.scenario import default_scenario
-from robobk.hardware import Command, Link
+from robobk.hardware import Command, Config, Link
 from robobk.hardware.doctor import SimMaker, TerminalMaker, run_doctor
 from robobk.hardware.sim import SimFirmware
 from robobk.kinematics import default_arm
@@ -30,8 +30,8 @@ def test_doctor_on_the_simulated_arm_passes_and_writes_the_hardware_file(tmp_pat
     assert rc == 0, report
     names = [c["name"] for c in report["checks"]]
     for n in ("firmware", "protocol hash", "e-stop pressed", "e-stop released", "J1 limit switch",
-              "J3 limit switch", "hold button", "resume button", "J4 steps per radian", "homing",
-              "EEPROM saved"):
+              "J3 limit switch", "hold button", "resume button", "load cell tare",
+              "load cell scale", "J4 steps per radian", "homing", "EEPROM saved"):
         assert n in names
     # the measured home positions are where the simulated switches open (one step past
     # where they close), in the home pose's motor steps
@@ -65,3 +65,45 @@ def test_the_terminal_maker_reads_scripted_answers():
     assert m.confirm("did J1 turn?") is False
     assert m.confirm("did J2 turn?") is True
     assert "press the e-stop, then press Enter" in out.getvalue()
+
+
+
+def _calibrate(sim, link, maker, mass_g=100.0):
+    from robobk.hardware.doctor import DoctorReport
+    from robobk.hardware.doctor_load import calibrate_load_cell
+
+    report = DoctorReport()
+    link.command(Command.STATUS)
+    sim.clock.grant(0.05)                        # a few samples in
+    ok = calibrate_load_cell(link, maker, report, mass_g, timeout=5.0)
+    return ok, report, {c["name"]: c for c in report.checks}
+
+
+def test_the_doctor_tares_and_scales_the_load_cell_and_the_eeprom_keeps_them():
+    from robobk.hardware import Event
+    from robobk.hardware.doctor import _wait_event
+
+    # the simulated bridge reads 150000 counts empty and 180000 counts per N: neither is
+    # the firmware's default (0, 213850), so both must be measured
+    with SimFirmware(clock="lockstep") as sim, \
+            Link(sim.port, timeout=0.3, heartbeat=None, sim_clock=sim.clock) as link:
+        maker = SimMaker(sim, default_arm(), cell_offset=150000, cell_scale=180000)
+        ok, report, checks = _calibrate(sim, link, maker)
+        assert ok and checks["load cell tare"]["ok"] and checks["load cell scale"]["ok"], checks
+        assert abs(report.measured["load_tare"] - 150000) <= 200           # a mN is 180 counts
+        assert abs(report.measured["load_scale"] - 180000) <= 0.01 * 180000
+        link.command(Command.SAVE_CONFIG)             # ~0.7 s of the firmware's time
+        assert _wait_event(link, Event.CONFIG_SAVED, 20.0).fields["ok"] == 1
+        sim.reset()
+        sim.clock.grant(0.2)
+        stored = [link.command(Command.GET_CONFIG, p, 0)["value"]
+                  for p in (Config.LOAD_TARE, Config.LOAD_SCALE)]
+        assert stored == [report.measured["load_tare"], report.measured["load_scale"]]
+
+
+def test_a_dead_amplifier_fails_the_load_cell_check():
+    with SimFirmware(clock="lockstep") as sim, \
+            Link(sim.port, timeout=0.3, heartbeat=None, sim_clock=sim.clock) as link:
+        sim.ctl("hx711_mode dead")
+        ok, report, checks = _calibrate(sim, link, SimMaker(sim, default_arm()))
+    assert not ok and not checks["load cell"]["ok"] and "no samples" in checks["load cell"]["detail"]
