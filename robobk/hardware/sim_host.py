@@ -27,7 +27,7 @@ import tty
 
 from .errors import SimulatorError
 from .frames import Ack, EventMessage, FrameDecoder, Nak, decode_message, encode_command, encode_frame
-from .protocol_gen import CONFIG_DEFAULT, WATCHDOG_MS, Command, Config, Event
+from .protocol_gen import CONFIG_DEFAULT, LOADCELL_HZ, WATCHDOG_MS, Command, Config, Event
 from .sim import F_CPU
 
 __all__ = ["SteppedHost", "estop_latency_sweep", "contact_halt_sweep", "newtons_to_counts", "MS"]
@@ -199,9 +199,11 @@ def contact_halt_sweep(sim, phases_ms, newtons: float, speed: int = 4000, accel:
                        steps: int = 2400) -> list[dict]:
     """A contact force on the spoon's cell at chosen moments of a move, and what it stopped.
 
-    For each ``phases_ms`` entry: reset the alarm, enable, home, start a ``steps``-step move of
-    J1-J3 at ``speed``/``accel`` (its ramps take ``speed / accel`` s), run that many ms into it
-    (during the ramp up, the cruise or the ramp down) and set the HX711's reading to
+    For each ``phases_ms`` entry ``(ms, frac)``: reset the alarm, enable, home, start a
+    ``steps``-step move of J1-J3 at ``speed``/``accel`` (its ramps take ``speed / accel`` s),
+    run ``ms`` into it (during the ramp up, the cruise or the ramp down), then on to ``frac``
+    of the HX711's period after its last read (0.02: the force comes just after a sample was
+    taken, so it waits a whole period for the next), and set the HX711's reading to
     ``newtons``.  Returns one dict per phase: ``last_pulse_ms`` (the force's onset to the last
     step pulse; 0 when none came after it), ``drives_off_ms`` (onset to the enable pin going
     off), ``pulses_after`` (pulses from 20 to 40 ms after the onset: must be 0), ``moving``
@@ -214,7 +216,8 @@ def contact_halt_sweep(sim, phases_ms, newtons: float, speed: int = 4000, accel:
         for ax in range(3):
             _ok(host.command(Command.SET_CONFIG, Config.HOMING_SPEED, ax, 5000), "HOMING_SPEED")
         out = []
-        for ph in phases_ms:
+        period = F_CPU // LOADCELL_HZ
+        for ph, frac in phases_ms:
             sim.ctl(f"hx711 {newtons_to_counts(0.0)}")
             host.run(20 * MS)                       # a sample without the force
             host.command(Command.RESET_ALARM)
@@ -227,6 +230,8 @@ def contact_halt_sweep(sim, phases_ms, newtons: float, speed: int = 4000, accel:
             host.run(int((ph - 5) * MS))
             before = sum(sim.status().steps)
             host.run(5 * MS)
+            st = sim.status()
+            host.run(max(1, (int(st.raw["hx_last_read"]) + int(frac * period) - st.cycle) % period))
             onset = int(sim.ctl(f"hx711 {newtons_to_counts(newtons)}")["cycle"])
             moving = sum(sim.status().steps) > before
             host.run(20 * MS)
@@ -235,7 +240,7 @@ def contact_halt_sweep(sim, phases_ms, newtons: float, speed: int = 4000, accel:
             s2 = sim.status()
             st = _ok(host.command(Command.STATUS), "STATUS").fields
             ms = lambda c: round(c * 1000 / F_CPU, 3)  # noqa: E731
-            out.append({"phase_ms": ph, "moving": moving,
+            out.append({"phase_ms": ph, "sample_phase": frac, "moving": moving,
                         "last_pulse_ms": ms(max(0, s2.last_step - onset)),
                         "drives_off_ms": ms(int(s2.raw["en_change"]) - onset),
                         "pulses_after": sum(s2.steps) - sum(s1.steps),

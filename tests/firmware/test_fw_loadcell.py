@@ -22,8 +22,9 @@ LIMIT_N = CONFIG_DEFAULT[Config.CONTACT_LIMIT][0] / 1000
 
 
 def test_contact_beyond_the_limit_stops_every_phase_of_a_move_within_a_sample_period():
-    # 800 steps at 4000 steps/s, 80000 steps/s^2: ramps of 50 ms around a 150 ms cruise
-    phases = [25, 120, 215]
+    # 800 steps at 4000 steps/s, 80000 steps/s^2: ramps of 50 ms around a 150 ms cruise; the
+    # force comes just after a sample (it waits a whole period: the worst case) or mid-period
+    phases = [(22, 0.02), (110, 0.5), (120, 0.02), (212, 0.02)]
     with SimFirmware(clock="manual", limit_at=LIMIT_AT) as sim:
         presses = contact_halt_sweep(sim, phases, LIMIT_N * 1.25, accel=80000, steps=800)
     for p in presses:

@@ -26,6 +26,7 @@ HAZARDS = {
     "H7": ("vision false positive",),
     "H8": ("cannot stop",),
     "H9": ("unauthorised client",),
+    "H10": ("contact", "spoon"),
 }
 FIELDS = ("Net property", "Runtime check", "Firmware mechanism", "Tests", "Re-run", "Mutations")
 
