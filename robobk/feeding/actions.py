@@ -48,7 +48,7 @@ from ..motion import JointTrajectory, cartesian_line, trapezoid
 from ..config.urdf import spoon_bowl_reach
 from ..supervisor.core import Action
 from ..vision.triangulate import PlacementParams
-from .load import LoadParams, Weigh, cell_of
+from .load import HoldForBite, LoadParams, Weigh, cell_of  # noqa: F401 - HoldForBite: the table below
 
 __all__ = ["FeedingParams", "Meal", "feeding_actions", "load_feeding_params", "spoon_bowl_reach",
            "ACTION_PLACES", "MOTION_ACTIONS"]
@@ -558,37 +558,6 @@ class ApproachMouth(_Moves):
 
     def done(self, ctx):
         ctx.emit("u5")
-
-
-class HoldForBite(Action):
-    """Hold still; with a load cell the bite is the load falling ``bite_drop_g`` below the
-    most the hold has read; without one, the plant's ``bite_taken`` (a button on the arm)."""
-
-    def __init__(self, meal):
-        self.meal = meal
-        self._weigh = None
-
-    def start(self, ctx):
-        read = cell_of(ctx.plant)
-        self._weigh = None if read is None else Weigh(read, self.meal.params.load.samples)
-
-    def tick(self, ctx):
-        w = self._weigh
-        if w is None:
-            return
-        g = w.step()
-        if g is not None and g <= w.peak_g - self.meal.params.load.bite_drop_g:
-            self._weigh = None
-            self._bite(ctx, by="load", load_g=round(g, 2), held_g=round(w.peak_g, 2))
-
-    def on_plant_event(self, ctx, ev):
-        if ev.name == "bite_taken" and self._weigh is None and cell_of(ctx.plant) is None:
-            self._bite(ctx, by="plant")
-
-    def _bite(self, ctx, **why):
-        self.meal.bites_delivered += 1
-        self.meal.bite_times.append(ctx.now())
-        ctx.emit("u6", bite=self.meal.bites_delivered, **why)
 
 
 class Retract(_Moves):

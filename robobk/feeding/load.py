@@ -28,7 +28,9 @@ from typing import Annotated
 
 from pydantic import Field
 
-__all__ = ["LoadParams", "Weigh", "cell_of"]
+from ..supervisor.core import Action
+
+__all__ = ["LoadParams", "Weigh", "cell_of", "HoldForBite"]
 
 
 @dataclass(frozen=True)
@@ -79,3 +81,34 @@ class Weigh:
         g = sorted(self.values)[len(self.values) // 2]
         self.peak_g = g if self.peak_g is None else max(self.peak_g, g)
         return g
+
+
+class HoldForBite(Action):
+    """Hold still; with a load cell the bite is the load falling ``bite_drop_g`` below the
+    most the hold has read; without one, the plant's ``bite_taken`` (a button on the arm)."""
+
+    def __init__(self, meal):
+        self.meal = meal
+        self._weigh = None
+
+    def start(self, ctx):
+        read = cell_of(ctx.plant)
+        self._weigh = None if read is None else Weigh(read, self.meal.params.load.samples)
+
+    def tick(self, ctx):
+        w = self._weigh
+        if w is None:
+            return
+        g = w.step()
+        if g is not None and g <= w.peak_g - self.meal.params.load.bite_drop_g:
+            self._weigh = None
+            self._bite(ctx, by="load", load_g=round(g, 2), held_g=round(w.peak_g, 2))
+
+    def on_plant_event(self, ctx, ev):
+        if ev.name == "bite_taken" and self._weigh is None and cell_of(ctx.plant) is None:
+            self._bite(ctx, by="plant")
+
+    def _bite(self, ctx, **why):
+        self.meal.bites_delivered += 1
+        self.meal.bite_times.append(ctx.now())
+        ctx.emit("u6", bite=self.meal.bites_delivered, **why)

@@ -133,6 +133,15 @@ def _ok(reply, what: str):
     return reply
 
 
+def _configure(host, speed, accel):
+    """Every axis at ``speed``/``accel``, fast homing."""
+    for ax in range(4):
+        _ok(host.command(Command.SET_CONFIG, Config.MAX_SPEED, ax, speed), "MAX_SPEED")
+        _ok(host.command(Command.SET_CONFIG, Config.ACCEL, ax, accel), "ACCEL")
+    for ax in range(3):
+        _ok(host.command(Command.SET_CONFIG, Config.HOMING_SPEED, ax, 5000), "HOMING_SPEED")
+
+
 def estop_latency_sweep(sim, offsets_us, speed: int = 20000, accel: int = 200000,
                         cruise_steps: int = 2000) -> list[dict]:
     """ESTOP frame to last step pulse, once per offset, during a 4-axis move at ``speed``.
@@ -149,11 +158,7 @@ def estop_latency_sweep(sim, offsets_us, speed: int = 20000, accel: int = 200000
     """
     host = SteppedHost(sim)
     try:
-        for ax in range(4):
-            _ok(host.command(Command.SET_CONFIG, Config.MAX_SPEED, ax, speed), "MAX_SPEED")
-            _ok(host.command(Command.SET_CONFIG, Config.ACCEL, ax, accel), "ACCEL")
-        for ax in range(3):
-            _ok(host.command(Command.SET_CONFIG, Config.HOMING_SPEED, ax, 5000), "HOMING_SPEED")
+        _configure(host, speed, accel)
         out = []
         for off in offsets_us:
             host.heartbeat = True
@@ -210,11 +215,7 @@ def contact_halt_sweep(sim, phases_ms, newtons: float, speed: int = 4000, accel:
     (pulses came in the 5 ms before the onset), ``drives_off`` and ``alarm`` (STATUS after)."""
     host = SteppedHost(sim)
     try:
-        for ax in range(4):
-            _ok(host.command(Command.SET_CONFIG, Config.MAX_SPEED, ax, speed), "MAX_SPEED")
-            _ok(host.command(Command.SET_CONFIG, Config.ACCEL, ax, accel), "ACCEL")
-        for ax in range(3):
-            _ok(host.command(Command.SET_CONFIG, Config.HOMING_SPEED, ax, 5000), "HOMING_SPEED")
+        _configure(host, speed, accel)
         out = []
         period = F_CPU // LOADCELL_HZ
         for ph, frac in phases_ms:

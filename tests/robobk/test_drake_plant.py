@@ -245,23 +245,31 @@ class _Sup:
         self.posted.append((signal, dict(data or {})))
 
 
+def _action(plant, poses, cls, place):
+    """``cls`` (a feeding action) started in ``place`` on ``plant``: (supervisor, ctx, action, meal)."""
+    from robobk.feeding.actions import Meal, load_feeding_params
+    from robobk.supervisor.core import ActionContext
+
+    meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=load_feeding_params(),
+                arm=plant.arm)
+    sup = _Sup(plant)
+    ctx = ActionContext(sup, place, cls.__name__)
+    act = cls(meal)
+    act.start(ctx)
+    return sup, ctx, act, meal
+
+
 def _scoop(plant, poses, food_kg):
     from dataclasses import replace
 
-    from robobk.feeding.actions import Meal, Scoop, load_feeding_params
-    from robobk.supervisor.core import ActionContext
+    from robobk.feeding.actions import Scoop
 
     keep = plant.options
     plant.options = replace(keep, food_mass_kg=food_kg)
     try:
         plant.reset(poses["pick_1"])
         plant.advance(0.02)
-        meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=load_feeding_params(),
-                    arm=plant.arm)
-        sup = _Sup(plant)
-        ctx = ActionContext(sup, "X3", "scoop")
-        act = Scoop(meal)
-        act.start(ctx)
+        sup, ctx, act, meal = _action(plant, poses, Scoop, "X3")
         while not sup.posted and plant.now() < 30.0:
             plant.advance(0.02)
             for ev in plant.events():
@@ -281,18 +289,12 @@ def test_the_scoop_is_weighed_and_a_light_one_is_scooped_again_then_the_person_a
 
 
 def test_the_bite_is_the_load_falling_at_the_mouth_not_the_persons_event(fresh, poses):
-    from robobk.feeding.actions import HoldForBite, Meal, load_feeding_params
+    from robobk.feeding.actions import HoldForBite
     from robobk.plants.base import PlantEvent
-    from robobk.supervisor.core import ActionContext
 
     fresh.reset(poses["ready_to_pick"])
     fresh.spoon_loaded = True
-    meal = Meal(bites=1, poses=poses, scenario=fresh.scenario, params=load_feeding_params(),
-                arm=fresh.arm)
-    sup = _Sup(fresh)
-    ctx = ActionContext(sup, "X6", "hold_for_bite")
-    act = HoldForBite(meal)
-    act.start(ctx)
+    sup, ctx, act, meal = _action(fresh, poses, HoldForBite, "X6")
     for _ in range(10):
         fresh.advance(0.02)
         act.tick(ctx)
