@@ -135,6 +135,31 @@ def test_an_estop_whose_event_was_lost_is_seen_in_status(plant, monkeypatch):
     assert plant.drives_enabled
 
 
+def test_the_load_cell_is_read_from_status_and_a_contact_is_the_firmwares_fault(plant):
+    from robobk.hardware import Command, Config
+    from robobk.hardware.sim_host import newtons_to_counts
+
+    # the host sent its contact limit (safety.contact_limit_n, 4 N) to the firmware
+    assert plant.link.command(Command.GET_CONFIG, Config.CONTACT_LIMIT, 0)["value"] == 4000
+    plant.sim.ctl(f"hx711 {newtons_to_counts(0.098)}")        # 10 g on the spoon
+    plant.advance(0.1)
+    r = plant.load_reading()
+    assert r.healthy and abs(r.grams - 10.0) < 0.2, r
+    seq = r.seq
+    plant.advance(0.1)
+    assert plant.load_reading().seq != seq                     # fresh samples keep coming
+    plant.sim.ctl(f"hx711 {newtons_to_counts(-6.0)}")          # the spoon pushed up, hard
+    try:
+        ev = _until(plant, {"fault"}, timeout=10)
+        assert [e.data["code"] for e in ev if e.name == "fault"] == ["CONTACT"]
+        assert not plant.drives_enabled and not plant.sim.status().enabled
+    finally:
+        plant.sim.ctl(f"hx711 {newtons_to_counts(0.0)}")
+    plant.advance(0.05)
+    plant.enable_drives()                                      # RESET_ALARM + HOME
+    assert plant.drives_enabled
+
+
 def test_a_fault_code_this_host_does_not_know_is_a_generic_fault(plant):
     from robobk.hardware.frames import EventMessage
 
