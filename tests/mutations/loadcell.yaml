@@ -61,3 +61,33 @@ mutations:
       __builtin_avr_delay_cycles(1200);
     kills:
       - tests/firmware/test_fw_loadcell.py::test_reading_never_powers_the_chip_down_and_barely_delays_the_step_interrupt
+
+  - id: scoop-counts-any-load
+    mechanism: the weighed scoop counts as loaded whatever it weighs (an empty spoon goes to the mouth)
+    file: robobk/feeding/actions.py
+    find: |
+      self._decide(ctx, g >= self.meal.params.load.portion_min_g, load_g=round(g, 2))
+    replace: |
+      self._decide(ctx, g >= 0.0, load_g=round(g, 2))
+    kills:
+      - tests/robobk/test_drake_plant.py::test_the_scoop_is_weighed_and_a_light_one_is_scooped_again_then_the_person_asked
+
+  - id: bite-from-the-simulators-truth
+    mechanism: the person's bite_taken (the simulator's truth) posts u6 although the plant has a load cell
+    file: robobk/feeding/load.py
+    find: |
+      if ev.name == "bite_taken" and self._weigh is None and cell_of(ctx.plant) is None:
+    replace: |
+      if ev.name == "bite_taken":
+    kills:
+      - tests/robobk/test_drake_plant.py::test_the_bite_is_the_load_falling_at_the_mouth_not_the_persons_event
+
+  - id: drake-cell-never-halts
+    mechanism: the Drake plant's load cell reads a contact beyond the limit and lets the arm push on
+    file: robobk/plants/drake.py
+    find: |
+      if abs(r.newtons) <= limit:
+    replace: |
+      if abs(r.newtons) <= 1e9 * limit:
+    kills:
+      - tests/robobk/test_drake_plant.py::test_a_spoon_pressed_into_the_head_is_a_contact_the_plant_halts_on
