@@ -19,7 +19,7 @@ class StandInArm:
 
     made: list = []
 
-    def __init__(self, port, options=None, twin=None, arm=None):
+    def __init__(self, port, options=None, twin=None, arm=None, limits=None):
         self.port, self.twin = port, twin
         StandInArm.made.append(self)
         self.link = type("Link", (), {"stats": {}})()
