@@ -57,7 +57,7 @@ host-test: $(BUILD)/host/core-tests
 
 sim: $(BUILD)/robobk.elf $(BUILD)/robobk-sim
 $(BUILD)/robobk-sim: sim/harness.c sim/hx711.c | $(BUILD)
-	$(SIM_CC) $(SIM_FLAGS) $^ -o $@ $(SIM_LIBS)
+	$(SIM_CC) $(SIM_FLAGS) $(filter %.c,$^) -o $@ $(SIM_LIBS)
 
 # `make arduino`: the sketch built the way the Arduino IDE builds it (Debian's
 # arduino-core-avr: the core as an archive, the core's main(), Arduino.h before the .ino).

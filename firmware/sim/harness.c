@@ -381,22 +381,8 @@ static int command(char *line) {
         update_limits();
         hx711_after_reset();
         printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
-    } else if (!strcmp(cmd, "hx711") && a1) {
-        long v = strtol(a1, NULL, 0);
-        if (v < -0x800000L || v > 0x7FFFFFL) {
-            printf("err hx711 counts out of the 24-bit range: %s\n", a1);
-        } else {
-            hx711.value = (int32_t)v;
-            printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
-        }
-    } else if (!strcmp(cmd, "hx711_mode") && a1) {
-        int m = !strcmp(a1, "ok") ? HX_OK : !strcmp(a1, "dead") ? HX_DEAD : !strcmp(a1, "stuck") ? HX_STUCK : -1;
-        if (m < 0) {
-            printf("err hx711_mode ok|dead|stuck, found %s\n", a1);
-        } else {
-            hx711_set_mode(m);
-            printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
-        }
+    } else if (hx711_command(cmd, a1)) {
+        /* answered */
     } else if (!strcmp(cmd, "run") && a1) {
         if (!run_cycles(strtoull(a1, NULL, 10))) return 0;
         printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);

@@ -14,6 +14,9 @@
 #include "hx711.h"
 
 #include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include <simavr/avr_ioport.h>
 #include <simavr/sim_cycle_timers.h>
@@ -120,4 +123,26 @@ void hx711_set_mode(int mode) {
 
 void hx711_stats_reset(void) {
     hx711.bad = hx711.sck_high_max = 0;
+}
+
+int hx711_command(const char *cmd, const char *a1) {
+    if (!a1 || (strcmp(cmd, "hx711") && strcmp(cmd, "hx711_mode"))) return 0;
+    if (!strcmp(cmd, "hx711")) {
+        long v = strtol(a1, NULL, 0);
+        if (v < -0x800000L || v > 0x7FFFFFL) {
+            printf("err hx711 counts out of the 24-bit range: %s\n", a1);
+            return 1;
+        }
+        hx711.value = (int32_t)v;
+    } else {
+        int m = !strcmp(a1, "ok") ? HX_OK : !strcmp(a1, "dead") ? HX_DEAD
+                : !strcmp(a1, "stuck") ? HX_STUCK : -1;
+        if (m < 0) {
+            printf("err hx711_mode ok|dead|stuck, found %s\n", a1);
+            return 1;
+        }
+        hx711_set_mode(m);
+    }
+    printf("ok cycle=%llu\n", (unsigned long long)avr->cycle);
+    return 1;
 }

@@ -25,5 +25,8 @@ void hx711_attach(avr_t *avr, char port, int sck, void (*set_dout)(int level));
 void hx711_after_reset(void);
 void hx711_set_mode(int mode);
 void hx711_stats_reset(void);
+/* The control commands "hx711 COUNTS" and "hx711_mode ok|dead|stuck": 1 when `cmd` is one of
+ * them (the reply line is printed), 0 otherwise. */
+int hx711_command(const char *cmd, const char *a1);
 
 #endif
