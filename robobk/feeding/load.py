@@ -3,7 +3,8 @@
 ``u3`` (the scoop is loaded) when the median of ``samples`` fresh readings after the scoop is
 at least ``portion_min_g``; too little: scoop again, up to ``feeding.scoop_retries``, then
 pause and ask the person (``u10``).  ``u6`` (the bite is taken) when, held at the mouth, the
-load falls ``bite_drop_g`` below the most the hold has read (the median of ``samples`` fresh
+load falls ``bite_drop_g`` below the most the hold has read (a spoon that arrives empty is
+retracted at once, no bite counted) (the median of ``samples`` fresh
 readings each time, so one odd sample decides nothing).  A contact beyond the limit is the
 plants' own (the firmware's CONTACT alarm, the Drake plant's cell): ``fault`` → ``u8``.
 
@@ -85,7 +86,10 @@ class Weigh:
 
 class HoldForBite(Action):
     """Hold still; with a load cell the bite is the load falling ``bite_drop_g`` below the
-    most the hold has read; without one, the plant's ``bite_taken`` (a button on the arm)."""
+    most the hold has read; without one, the plant's ``bite_taken`` (a button on the arm).
+    A spoon that arrives with less than ``portion_min_g`` on it (the food fell on the way)
+    is not held out for the timeout: ``u6`` at once, marked ``empty`` and not counted as a
+    bite, so the arm retracts and scoops again."""
 
     def __init__(self, meal):
         self.meal = meal
@@ -99,7 +103,12 @@ class HoldForBite(Action):
         w = self._weigh
         if w is None:
             return
+        first = w.peak_g is None
         g = w.step()
+        if g is not None and first and g < self.meal.params.load.portion_min_g:
+            self._weigh = None
+            ctx.emit("u6", by="load", empty=True, load_g=round(g, 2))
+            return
         if g is not None and g <= w.peak_g - self.meal.params.load.bite_drop_g:
             self._weigh = None
             self._bite(ctx, by="load", load_g=round(g, 2), held_g=round(w.peak_g, 2))

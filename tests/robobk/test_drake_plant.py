@@ -305,3 +305,16 @@ def test_the_bite_is_the_load_falling_at_the_mouth_not_the_persons_event(fresh, 
         fresh.advance(0.02)
         act.tick(ctx)
     assert sup.posted == [("u6", {"bite": 1, "by": "load", "load_g": 0.0, "held_g": 10.0})]
+
+
+def test_a_spoon_that_arrives_empty_is_retracted_at_once_and_no_bite_counted(fresh, poses):
+    from robobk.feeding.actions import HoldForBite
+
+    fresh.reset(poses["ready_to_pick"])
+    fresh.spoon_loaded = False                      # the food fell off on the way
+    sup, ctx, act, meal = _action(fresh, poses, HoldForBite, "X6")
+    for _ in range(10):
+        fresh.advance(0.02)
+        act.tick(ctx)
+    assert sup.posted == [("u6", {"by": "load", "empty": True, "load_g": 0.0})]
+    assert meal.bites_delivered == 0
