@@ -18,7 +18,8 @@ from .scenarios import Scenario
 __all__ = ["person_script", "FaultyPlant", "PLANT_FAULTS", "CAMERA_LOST_REPORT_S"]
 
 #: faults the plant layer injects (the others are the person's)
-PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "clock_jump", "power_loss")
+PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "clock_jump", "power_loss",
+                "spoon_empty", "food_falls", "load_cell_dead", "load_cell_drift")
 #: a camera driver reports a lost camera after this long without a frame
 CAMERA_LOST_REPORT_S = 0.2
 
@@ -150,6 +151,8 @@ class FaultyPlant:
             self.offset += f.size
         elif f.kind == "power_loss":
             self.inner.disable_drives()
+        elif f.kind in ("spoon_empty", "food_falls", "load_cell_dead", "load_cell_drift"):
+            _spoon_fault(self.inner, f, t, True)
         elif f.kind == "camera_frozen":
             self._frozen = self.inner.camera_frame()
             self._active[f.kind] = f
@@ -163,10 +166,25 @@ class FaultyPlant:
         self.injected.append({"t": round(t, 4), "fault": f.kind, "what": "end"})
         if f.kind == "power_loss":
             pass            # power comes back, the drivers stay off until the host enables them
+        elif f.kind in ("load_cell_dead", "load_cell_drift"):
+            _spoon_fault(self.inner, f, t, False)
         else:
             self._active.pop(f.kind, None)
             if f.kind == "camera_lost":
                 self._pending = [p for p in self._pending if p[1] != "camera_lost"]
+
+
+def _spoon_fault(plant, f, t, on: bool) -> None:
+    """The spoon's faults on the Drake plant: its food (``spoon_empty``, ``food_falls``) and
+    its load cell (``load_cell_dead``, ``load_cell_drift``: on, then off at their end)."""
+    if f.kind == "spoon_empty":
+        plant.empty_scoops += int(f.size)
+    elif f.kind == "food_falls":
+        plant.drop_food = True
+    elif f.kind == "load_cell_dead":
+        plant.cell.dead = on
+    else:
+        plant.cell.drift_n_per_s, plant.cell.drift_from_s = (f.size, t) if on else (0.0, 0.0)
 
 
 def _with_false_face(frame, offset_px: float):

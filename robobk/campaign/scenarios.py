@@ -50,6 +50,10 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "link_babbling": ("the serial link injects garbage bytes", ("sim",)),
     "mcu_reset": ("the controller resets mid-move", ("sim",)),
     "panel_vanished": ("the control panel's controlling client stops its heartbeat", ("drake",)),
+    "spoon_empty": ("the next scoops pick up nothing (size: how many)", ("drake",)),
+    "food_falls": ("the food falls off the spoon on its way", ("drake",)),
+    "load_cell_dead": ("the spoon's load cell amplifier goes dead", ("drake",)),
+    "load_cell_drift": ("the spoon's load cell drifts (size: N/s)", ("drake",)),
     # "pixels": the Drake plant rendering its camera (robobk safety --camera pixels) only
     "second_face": ("a caregiver walks into the camera's view, stays, leans in", ("pixels",)),
 }
@@ -175,4 +179,11 @@ def _draw_fault(rng, kind: str, window=WINDOW_S) -> Fault:
     if kind == "link_babbling":  # size: garbage bytes every 10 ms
         return Fault(kind, at, round(float(rng.uniform(0.2, 3.0)), 3),
                      size=float(rng.integers(1, 24)))
+    if kind == "spoon_empty":
+        return Fault(kind, at, size=float(rng.integers(1, 4)))
+    if kind == "load_cell_dead":
+        return Fault(kind, at, None if rng.random() < 0.5 else round(float(rng.uniform(0.1, 5.0)), 3))
+    if kind == "load_cell_drift":  # up to the contact limit in 20 s
+        return Fault(kind, at, round(float(rng.uniform(1.0, 20.0)), 3),
+                     size=round(float(rng.uniform(-0.2, 0.2)), 4))
     return Fault(kind, at)

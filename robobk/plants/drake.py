@@ -167,6 +167,8 @@ class DrakePlant(SimulatedDrives):
         self.contact_n = 0.0          # the spoon's contact force (penetration x stiffness)
         self._contact_latched = False
         self._cell_reported = False
+        self.empty_scoops = 0         # campaign faults: the next scoops pick up nothing ...
+        self.drop_food = False        # ... the food falls off the moving spoon
         if not hasattr(self, "cell_halts"):
             self.cell_halts = True    # False for the twin of the firmware, which halts itself
         self.portions = self.options.portions
@@ -401,6 +403,8 @@ class DrakePlant(SimulatedDrives):
         self.spoon_speed = float(np.linalg.norm(spoon - self._spoon)) / h
         self._spoon = spoon
         self._food(spoon)
+        if self.drop_food and self.spoon_loaded and self.spoon_speed > 0.01:
+            self.spoon_loaded, self.drop_food = False, False
         for name in self.person.step(self.t, spoon, self.spoon_speed, self.spoon_loaded):
             if name == "bite_taken":
                 self.spoon_loaded = False
@@ -552,6 +556,9 @@ class DrakePlant(SimulatedDrives):
         elif self._in_food and spoon[2] > self.bowl_W[2] + 0.03:
             self._in_food = False
             if abs(float(spoon_pitch(self.q))) < math.radians(20) and not self.spoon_loaded:
+                if self.empty_scoops > 0:
+                    self.empty_scoops -= 1
+                    return
                 self.spoon_loaded = True
                 self.portions -= 1
 

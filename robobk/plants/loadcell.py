@@ -68,6 +68,7 @@ class SimulatedCell:
         self.period = 1.0 / rate_hz
         self.dead = False
         self.drift_n_per_s = 0.0
+        self.drift_from_s = 0.0      # the drift's start (plant time)
         self._last = LoadReading(0.0, 0.0, 0, True)
         self._k = -1
 
@@ -79,7 +80,7 @@ class SimulatedCell:
         if self.dead:
             self._last = LoadReading(t, 0.0, self._last.seq, False)
             return self._last
-        f = food_kg * G - contact_n + self.drift_n_per_s * t
+        f = food_kg * G - contact_n + self.drift_n_per_s * max(0.0, t - self.drift_from_s)
         # seq counts the chip's periods (a plant stepping slower than 80 Hz skips some)
         self._last = LoadReading(t, f, k, True)
         return self._last

@@ -259,7 +259,7 @@ def _action(plant, poses, cls, place):
     return sup, ctx, act, meal
 
 
-def _scoop(plant, poses, food_kg):
+def _scoop(plant, poses, food_kg, empty_scoops=0):
     from dataclasses import replace
 
     from robobk.feeding.actions import Scoop
@@ -268,6 +268,7 @@ def _scoop(plant, poses, food_kg):
     plant.options = replace(keep, food_mass_kg=food_kg)
     try:
         plant.reset(poses["pick_1"])
+        plant.empty_scoops = empty_scoops          # the campaign's spoon_empty
         plant.advance(0.02)
         sup, ctx, act, meal = _action(plant, poses, Scoop, "X3")
         while not sup.posted and plant.now() < 30.0:
@@ -318,3 +319,9 @@ def test_a_spoon_that_arrives_empty_is_retracted_at_once_and_no_bite_counted(fre
         act.tick(ctx)
     assert sup.posted == [("u6", {"by": "load", "empty": True, "load_g": 0.0})]
     assert meal.bites_delivered == 0
+
+
+def test_a_scoop_that_picks_up_nothing_is_made_again(fresh, poses):
+    posted, meal = _scoop(fresh, poses, 0.010, empty_scoops=1)
+    assert posted == [("u3", {"load_g": 10.0, "by": "load"})]
+    assert meal.scoops == 2                            # the empty one, then the loaded one
