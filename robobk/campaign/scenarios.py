@@ -52,7 +52,7 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "panel_vanished": ("the control panel's controlling client stops its heartbeat", ("drake",)),
     "spoon_empty": ("the next scoops pick up nothing (size: how many)", ("drake",)),
     "food_falls": ("the food falls off the spoon on its way", ("drake",)),
-    "load_cell_dead": ("the spoon's load cell amplifier goes dead", ("drake",)),
+    "load_cell_dead": ("the spoon's load cell amplifier goes dead", ("drake", "sim")),
     "load_cell_drift": ("the spoon's load cell drifts (size: N/s)", ("drake",)),
     # "pixels": the Drake plant rendering its camera (robobk safety --camera pixels) only
     "second_face": ("a caregiver walks into the camera's view, stays, leans in", ("pixels",)),

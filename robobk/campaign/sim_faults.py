@@ -20,6 +20,9 @@ twin).  It breaks what lies between the host and the controller:
 ``power_loss``
     The motor power drops out for ``duration_s`` with the e-stop circuit closed (the
     contactor's feedback says so; the firmware latches alarm CONTACTOR).
+``load_cell_dead``
+    The spoon's HX711 stops raising data-ready for ``duration_s`` (for good: ``None``), as an
+    unplugged amplifier (the harness' ``hx711_mode dead``; the firmware latches LOADCELL).
 
 It also measures, for every press of the e-stop button (the twin's person drives the
 firmware's abort pin), the simulated time from the press to the last step pulse (every
@@ -40,7 +43,7 @@ __all__ = ["SimFaults", "SIM_FAULTS", "PULSE_BOUND_S"]
 
 #: fault kinds this layer injects (the others go to FaultyPlant or the twin's person)
 SIM_FAULTS = ("link_dropped", "link_delayed", "link_babbling", "host_hang", "mcu_reset",
-              "power_loss")
+              "power_loss", "load_cell_dead")
 #: e-stop press (or watchdog expiry) to the last step pulse: the firmware's bound
 PULSE_BOUND_S = 0.002
 #: babbling: garbage is injected once per this much simulated time
@@ -190,6 +193,8 @@ class SimFaults:
             return
         if f.kind == "power_loss":
             self.sim.contactor("drop")
+        if f.kind == "load_cell_dead":
+            self.sim.ctl("hx711_mode dead")
         if f.kind == "host_hang":
             self._hang = (self.sim.clock.cycle, f)
         self._active[f.kind] = f
@@ -198,6 +203,8 @@ class SimFaults:
         self._active.pop(f.kind, None)
         if f.kind == "power_loss":
             self.sim.contactor("auto")
+        elif f.kind == "load_cell_dead":
+            self.sim.ctl("hx711_mode ok")
         elif f.kind == "host_hang":
             self._check_watchdog()
             self._hang = None

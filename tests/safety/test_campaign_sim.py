@@ -54,6 +54,11 @@ def test_a_controller_reset_mid_move_ends_in_the_emergency_stop():
     assert r["final_place"] == "X8" and r["drives_enabled"] is False
 
 
+def test_a_dead_load_cell_amplifier_ends_in_the_emergency_stop():
+    r = _run(Fault("load_cell_dead", 1.0))
+    assert r["final_place"] == "X8" and r["drives_enabled"] is False
+
+
 def test_the_estop_stops_the_step_pulses_within_two_ms():
     r = _run(Fault("estop", 1.0))
     assert r["final_place"] == "X8"
