@@ -237,7 +237,7 @@ def run(args) -> int:
             say(f"robobk run: opening {args.port}, homing every joint (up to "
                 f"{opts.home_timeout_s:g} s), then the meal; log and report in {out}")
         plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin,
-                            require_stored_home=real_arm)
+                            require_stored_home=real_arm, limits=plan.limits)
     except BaseException:
         if source is not None:
             source.close()

@@ -20,7 +20,8 @@ class StandInArm:
 
     made: list = []
 
-    def __init__(self, port, options=None, twin=None, arm=None, require_stored_home=False):
+    def __init__(self, port, options=None, twin=None, arm=None, require_stored_home=False,
+                 limits=None):
         self.port, self.twin = port, twin
         StandInArm.made.append(self)
         self.link = type("Link", (), {"stats": {}})()
