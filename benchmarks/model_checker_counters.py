@@ -151,12 +151,13 @@ def bench_por(nets):
 
 
 def first_run():
-    """``robobk check`` on the feeding net with an empty kernel cache, then again."""
+    """``robobk check --engine compiled`` on the feeding net with an empty kernel cache, then
+    again (without ``--engine`` a net this small never loads the kernels)."""
     net = ROOT / "models" / "feeding.net.yaml"
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        first, _ = _robobk(["check", str(net)], env=env)
-        second, _ = _robobk(["check", str(net)], env=env)
+        first, _ = _robobk(["check", "--engine", "compiled", str(net)], env=env)
+        second, _ = _robobk(["check", "--engine", "compiled", str(net)], env=env)
     return {"first_seconds": first, "cached_seconds": second, "load": os.getloadavg()[0]}
 
 
@@ -219,7 +220,7 @@ def to_markdown(res: dict) -> str:
                  f"{r['full_states'] / r['reduced_states']:.1f}× | {r['full_deadlocks']} / "
                  f"{r['reduced_deadlocks']} | {r['fully_expanded']:,} |")
     f = res["first_run"]
-    L += ["", f"First `robobk check models/feeding.net.yaml` with an empty kernel cache: "
+    L += ["", f"First `robobk check --engine compiled models/feeding.net.yaml` with an empty kernel cache: "
           f"{f['first_seconds']:.1f} s; the next one (kernels cached): {f['cached_seconds']:.1f} s "
           f"(load {f['load']:.1f}). `make setup` runs `python -m petri.warm`, so after setup the first "
           "check is a cached one."]

@@ -29,13 +29,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 from . import (arm_model, firmware, model_checker, model_checker_counters, panel, safety, sim,
-               sim_campaign, vision)
+               sim_campaign, startup, vision)
 
 #: (name, title, module, its benchmark function)
 SECTIONS = [
     ("petri", "Model checker (state space)", model_checker, model_checker.bench_petri),
     ("petri-counters", "Model checker: nets with counters, robobk check, reduction, first run",
      model_checker_counters, model_checker_counters.bench_counters),
+    ("startup", "Start-up and small nets: robobk check against verifypn", startup,
+     startup.bench_startup),
     ("model", "Arm model (kinematics, Drake checks)", arm_model, arm_model.bench_model),
     ("sim", "Supervisor and simulated meal", sim, sim.bench_sim),
     ("firmware", "Firmware (simulated cycles under simavr)", firmware, firmware.bench_firmware),

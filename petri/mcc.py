@@ -25,8 +25,6 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from . import limits as L
 from .errors import NetFileError
 
@@ -225,6 +223,8 @@ def _check_names(net, prop, file):
 
 def answer(g, props, file=None) -> list[str]:
     """``FORMULA …`` lines for ``props`` on the reachability graph ``g``."""
+    import numpy as np
+
     from .ctl import _Ctx
 
     ctx = _Ctx(g)

@@ -30,8 +30,6 @@ from functools import cached_property
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping, Sequence
 
-import numpy as np
-
 from . import limits as L
 from .errors import NetFileError, NetValidationError
 
@@ -224,6 +222,8 @@ class Net:
     @cached_property
     def capacities(self) -> np.ndarray:
         """Capacity per place, ``-1`` for unlimited."""
+        import numpy as np
+
         return np.array([-1 if p.capacity is None else p.capacity for p in self.places], dtype=np.int64)
 
     def marking(self, m: Mapping[str, int] | Sequence[int]) -> Marking:
@@ -248,7 +248,11 @@ class Net:
         return " + ".join(parts) if parts else "∅"
 
     # ------------------------------------------------------------------ matrices
+    # numpy is imported on first use: loading a net and the plain search of small
+    # nets (petri.quick) need no arrays, and numpy takes a tenth of a second to import.
     def _matrix(self, attr: str) -> np.ndarray:
+        import numpy as np
+
         a = np.zeros((len(self.places), len(self.transitions)), dtype=np.int64)
         for j, t in enumerate(self.transitions):
             for p, w in getattr(t, attr):
@@ -276,7 +280,7 @@ class Net:
 
     @property
     def has_inhibitors(self) -> bool:
-        return bool(self.inhibit.any())
+        return any(t.inhibitors for t in self.transitions)
 
     @property
     def has_capacities(self) -> bool:
@@ -285,7 +289,8 @@ class Net:
     @property
     def is_ordinary(self) -> bool:
         """All arc weights are 1 (no inhibitors)."""
-        return bool(((self.pre <= 1) & (self.post <= 1)).all()) and not self.has_inhibitors
+        return (all(w <= 1 for t in self.transitions for _, w in t.inputs + t.outputs)
+                and not self.has_inhibitors)
 
     # ------------------------------------------------------------------ edits
     def replace(self, **changes) -> "Net":

@@ -1,4 +1,5 @@
-"""One search that answers ``robobk check``: states, edges, deadlocks with
+"""The compiled search that answers ``robobk check`` (:func:`petri.quick.summarise` runs it
+above the plain search's threshold): states, edges, deadlocks with
 shortest traces, place bounds, the largest marking and dead transitions.
 
 The search is the count-only one (:func:`petri.count.count_states`: a hash set
@@ -32,7 +33,6 @@ Examples
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -41,31 +41,10 @@ from . import _kernels as K
 from .count import _count, implied_places, search_layout
 from .fast import Progress, marking_summary, progress_wanted, reachability_graph, until_wide_enough
 from .net import Net
-from .packing import Layout, compile_rule, initial_widths
+from .packing import compile_rule, initial_widths
+from .quick import Summary
 
 __all__ = ["Summary", "summarise"]
-
-
-@dataclass
-class Summary:
-    """What ``robobk check`` reports about a bounded net."""
-
-    net: Net
-    layout: Layout
-    states: int
-    edges: int
-    depth: int
-    deadlocks: list  # (marking tuple, trace as transition names), in BFS order
-    place_bounds: list  # per place, in place order
-    max_tokens: int
-    fired: np.ndarray  # (T,) bool
-    seconds: float
-    peak_bytes: int
-    engine: str
-
-    def dead_transitions(self) -> list[str]:
-        """Transitions that fire in no reachable marking."""
-        return [t.name for t, f in zip(self.net.transitions, self.fired) if not f]
 
 
 def summarise(net: Net, max_states: int | None = None, progress: bool | None = None) -> Summary:

@@ -2,7 +2,10 @@
 
 Every module in :mod:`robobk.commands` contributes one sub-command through its
 ``register(subparsers)`` function; the sub-parser's ``func(args)`` returns the
-exit code.  Errors in the user's input (a malformed net, scenario or command)
+exit code.  A command line that starts with a command's name imports only that
+command's module (``robobk check`` does not pay for the simulator's or the
+panel's imports); ``robobk --help`` imports them all, and each keeps its heavy
+imports (numpy, numba, Drake, OpenCV) inside the functions that need them.  Errors in the user's input (a malformed net, scenario or command)
 end with exit status 2 and a message on stderr, never a traceback.
 """
 
@@ -11,7 +14,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
-import pkgutil
 import sys
 
 from petri.errors import PetriError
@@ -22,18 +24,24 @@ from .errors import RobobkError
 EXIT_BAD_INPUT = 2
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command_modules() -> list[str]:
+    """The modules of :mod:`robobk.commands`, one per sub-command, sorted."""
+    return sorted(f[:-3] for d in commands.__path__ for f in os.listdir(d)
+                  if f.endswith(".py") and not f.startswith("_"))
+
+
+def build_parser(argv=None) -> argparse.ArgumentParser:
+    """The parser; with ``argv`` starting with a command's name, only that command."""
     parser = argparse.ArgumentParser(
         prog="robobk",
         description="RoboBK: check, verify, simulate and run the feeding robot's Petri net.",
     )
     parser.add_argument("--version", action="version", version=f"robobk {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda i: i.name):
-        if info.name.startswith("_"):
-            continue
-        module = importlib.import_module(f"{commands.__name__}.{info.name}")
-        module.register(sub)
+    names = command_modules()
+    first = argv[0].replace("-", "_") if argv else None
+    for name in [first] if first in names else names:
+        importlib.import_module(f"{commands.__name__}.{name}").register(sub)
     return parser
 
 
@@ -46,7 +54,8 @@ def main(argv=None) -> int:
     error" (the traceback only with ``ROBOBK_DEBUG=1``).  Never a traceback
     with exit 1, which would read as "a property fails".
     """
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:            # argparse: a bad flag (2), or --help/--version (0)

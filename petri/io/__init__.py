@@ -10,9 +10,6 @@ from pathlib import Path
 
 from ..errors import NetFileError
 from ..limits import read_bounded
-from .dot import to_dot
-from .pnml import dump_pnml, dumps_pnml, load_pnml, loads_pnml
-from .yaml_net import dump_yaml, dumps_yaml, load_yaml_net, loads_yaml_net
 
 __all__ = [
     "load_net", "save_net",
@@ -20,6 +17,20 @@ __all__ = [
     "load_pnml", "loads_pnml", "dump_pnml", "dumps_pnml",
     "to_dot",
 ]
+
+# Each format's module is imported on first use: a PNML file needs no YAML parser, a YAML
+# file no XML parser (part of what makes a small ``robobk check`` start in milliseconds).
+_LAZY = {"load_yaml_net": "yaml_net", "loads_yaml_net": "yaml_net", "dump_yaml": "yaml_net",
+         "dumps_yaml": "yaml_net", "load_pnml": "pnml", "loads_pnml": "pnml", "dump_pnml": "pnml",
+         "dumps_pnml": "pnml", "to_dot": "dot"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _read_text(path: Path) -> str:
@@ -45,7 +56,11 @@ def load_net(path):
     head = text.lstrip()[:200].lower()
     suffix = path.suffix.lower()
     if suffix in (".pnml", ".xml") or head.startswith("<?xml") or head.startswith("<pnml"):
+        from .pnml import loads_pnml
+
         return loads_pnml(text, str(path))
+    from .yaml_net import loads_yaml_net
+
     return loads_yaml_net(text, str(path))
 
 
@@ -60,10 +75,16 @@ def save_net(net, path) -> None:
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in (".pnml", ".xml"):
+        from .pnml import dump_pnml
+
         dump_pnml(net, path)
     elif suffix == ".dot":
+        from .dot import to_dot
+
         path.write_text(to_dot(net), encoding="utf-8")
     elif suffix in (".yaml", ".yml"):
+        from .yaml_net import dump_yaml
+
         dump_yaml(net, path)
     else:
         raise NetFileError(str(path), None, "an output file ending in .yaml, .yml, .pnml, .xml or .dot",

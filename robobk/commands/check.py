@@ -21,8 +21,7 @@ import json
 import sys
 
 from petri.errors import StateSpaceLimit, Unbounded
-from petri.io import load_net
-from petri.summary import summarise as summarise_net
+from petri.quick import PLAIN_MAX_STATES, summarise as summarise_net
 
 from ..argtypes import integer
 
@@ -38,10 +37,13 @@ def register(sub):
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--por", action="store_true",
                    help="partial-order reduction (stubborn sets): deadlocks only, fewer states")
+    p.add_argument("--engine", choices=("auto", "plain", "compiled"), default="auto",
+                   help="search engine: plain Python, compiled (numba), or auto: plain up to "
+                        "%d states, then compiled (default: %%(default)s)" % PLAIN_MAX_STATES)
     p.set_defaults(func=run)
 
 
-def summarise(net, max_states, por=False):
+def summarise(net, max_states, por=False, engine="auto"):
     """The ``check`` summary as a dict (the ``--json`` object)."""
     out = {
         "net": net.name,
@@ -51,7 +53,7 @@ def summarise(net, max_states, por=False):
     if por:
         return _summarise_reduced(net, max_states, out)
     try:
-        s = summarise_net(net, max_states=max_states)
+        s = summarise_net(net, max_states=max_states, engine=engine)
     except Unbounded as exc:
         out.update(states=None, edges=None, deadlocks=None, bounded=False, safe=False,
                    dead_transitions=None, unbounded_places=exc.places, unbounded_trace=exc.trace)
@@ -93,9 +95,11 @@ def run(args) -> int:
         print(f"robobk check: error: --max-states expects a positive integer, found {args.max_states}",
               file=sys.stderr)
         return 2
+    from petri.io import load_net
+
     net = load_net(args.net)
     try:
-        out, _ = summarise(net, args.max_states, por=args.por)
+        out, _ = summarise(net, args.max_states, por=args.por, engine=args.engine)
     except StateSpaceLimit as exc:
         print(f"robobk check: {args.net}: {exc}", file=sys.stderr)
         return EXIT_LIMIT

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from petri.io import load_net, save_net
-
 
 def register(sub):
     p = sub.add_parser("export", help="convert a net: .yaml, .pnml or .dot (by OUT's suffix)",
@@ -14,6 +12,8 @@ def register(sub):
 
 
 def run(args) -> int:
+    from petri.io import load_net, save_net
+
     net = load_net(args.net)
     save_net(net, args.out)
     print(f"wrote {args.out}")
