@@ -24,7 +24,7 @@ Examples
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 from .errors import NotEnabled
 from .net import Marking, Net

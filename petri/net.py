@@ -28,7 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
-from typing import Any, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence  # not typing: a tenth of the import time
 
 from . import limits as L
 from .errors import NetFileError, NetValidationError
@@ -104,9 +104,9 @@ class Transition:
 
     name: str
     label: str | None = None
-    inputs: Any = ()
-    outputs: Any = ()
-    inhibitors: Any = ()
+    inputs: object = ()  # a mapping or an iterable of arcs; a tuple of (place, weight) once made
+    outputs: object = ()
+    inhibitors: object = ()
     description: str = ""
 
     def __post_init__(self):

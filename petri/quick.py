@@ -49,7 +49,7 @@ from .net import Net
 __all__ = ["Summary", "summarise", "plain_summary", "PLAIN_MAX_STATES"]
 
 #: States the plain search explores before it hands over to the compiled engine.
-PLAIN_MAX_STATES = 20_000
+PLAIN_MAX_STATES = 60_000
 #: Largest field, in bits, of the compiled engine (:data:`petri.packing.MAX_WIDTH`).
 _MAX_WIDTH = 48
 #: Bits of the packed marking one table lookup covers.
@@ -210,16 +210,26 @@ def _enabled_function(net: Net, widths, offsets):
     return eval("lambda m: " + (" | ".join(terms) or "0"), env)  # noqa: S307 - built from ints
 
 
+class _Pairs(dict):
+    """``byte -> ((t, delta[t]), ...)`` for the transitions ``lo..lo+7`` set in the byte,
+    each entry made the first time that byte occurs (most never do)."""
+
+    def __init__(self, lo, pairs):
+        super().__init__()
+        self.lo, self.pairs = lo, pairs
+
+    def __missing__(self, v):
+        out = self[v] = tuple(self.pairs[self.lo + b] for b in range(8) if v >> b & 1)
+        return out
+
+
 def _firings_function(T: int, delta):
     """``f(en)``: the pairs ``(t, delta[t])`` of the transitions set in bitmask ``en``,
     in index order (one table lookup per byte of ``en``)."""
     env, terms = {}, []
+    pairs = [(t, delta[t]) for t in range(T)] + [None] * 8
     for lo in range(0, T, 8):
-        tab = [()] * 256
-        for v in range(1, 1 << min(8, T - lo)):
-            b = (v & -v).bit_length() - 1
-            tab[v] = ((lo + b, delta[lo + b]),) + tab[v ^ (1 << b)]
-        env[f"d{lo}"] = tab
+        env[f"d{lo}"] = _Pairs(lo, pairs)
         terms.append(f"d{lo}[(en >> {lo}) & 255]" if lo else "d0[en & 255]")
     return eval("lambda en: " + (" + ".join(terms) or "()"), env)  # noqa: S307 - built from ints
 

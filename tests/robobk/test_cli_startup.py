@@ -58,9 +58,10 @@ def test_small_check_loads_no_heavy_library(argv):
     assert r["heavy"] == []
 
 
-def test_large_check_loads_the_compiled_engine():
-    # the control: a net over the plain search's threshold does load numba, and says so
-    r = probe("check", "--json", str(ROOT / "tests" / "data" / "mcc" / "Philosophers-PT-000010"
-                                     / "model.pnml"))
-    assert r["code"] == 1 and json.loads(r["out"])["states"] == 59049
-    assert "numba" in r["heavy"]
+def test_the_compiled_engine_does_load_numba():
+    # the probe's control: the same check on the compiled engine (which every net above the
+    # plain search's threshold gets: tests/petri/test_quick.py) shows up in sys.modules
+    r = probe("check", "--engine", "compiled", str(FEEDING))
+    assert r["code"] == 0
+    assert "reachable markings: 11" in r["out"]
+    assert "numba" in r["heavy"] and "numpy" in r["heavy"]
