@@ -62,15 +62,28 @@ def _states_verifypn(out: str):
     return int(m.group(1)) if m else None
 
 
-def bench_cases(vp: str, repeats: int):
-    """The rounds: each round runs every case once, ours and verifypn's back to back."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+def python_env(pycache: str) -> dict:
+    """Our children's environment: the tree on the path and a bytecode cache, as an installed
+    package has (pip compiles it; a tree imported with PYTHONDONTWRITEBYTECODE set would
+    recompile every module of ours in every process, which no user's install does)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env.update(PYTHONPATH=str(ROOT), PYTHONPYCACHEPREFIX=pycache)
+    return env
+
+
+def bench_cases(vp: str, repeats: int, env: dict):
+    """The rounds: each round runs every case once, ours and verifypn's back to back, after
+    one run of each that is not counted (it fills the bytecode cache)."""
     cases = [("help", robobk("--help"), None), ("check feeding", robobk("check", str(FEEDING)), None)]
     for d in sorted(p.parent for p in MCC.glob("*/model.pnml")):
         cases.append((d.name, robobk("check", "--json", str(d / "model.pnml")),
                       [vp, *VERIFYPN_ARGS, str(d / "model.pnml")]))
     got = {name: {"wall": [], "cpu": [], "vp_wall": [], "vp_cpu": []} for name, _, _ in cases}
     info = {}
+    for _, ours, theirs in cases:
+        _run(ours, env)
+        if theirs:
+            _run(theirs)
     loads = [os.getloadavg()[0]]
     for _ in range(repeats):
         for name, ours, theirs in cases:
@@ -117,18 +130,17 @@ print(json.dumps(out))
 """
 
 
-def threshold_figures(repeats: int):
+def threshold_figures(repeats: int, env: dict):
     """The plain search's states per CPU second on each MCC net (in process), and the
     compiled engine's start-up: ``check --engine compiled`` minus ``check --engine plain``
     on the feeding net (11 states: the difference is imports and loading kernels)."""
     rates = []
     for d in sorted(p.parent for p in MCC.glob("*/model.pnml")):
         r = subprocess.run([sys.executable, "-c", _RATE.format(root=str(ROOT), path=str(d / "model.pnml"))],
-                           capture_output=True, text=True, cwd=ROOT, timeout=900, check=True)
+                           capture_output=True, text=True, cwd=ROOT, timeout=900, check=True, env=env)
         x = json.loads(r.stdout.strip().splitlines()[-1])
         rates.append({"net": d.name, "states": x["states"], "plain_cpu": x["plain"],
                       "compiled_cpu": x["compiled"], "plain_states_per_s": x["states"] / max(x["plain"], 1e-9)})
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
     plain, compiled = [], []
     for _ in range(repeats):
         plain.append(_run(robobk("check", "--engine", "plain", str(FEEDING)), env)[1])
@@ -140,7 +152,7 @@ def threshold_figures(repeats: int):
             "compiled_startup_cpu": startup, "plain_rate": rate, "break_even_states": startup * rate}
 
 
-def first_run(repeats: int):
+def first_run(repeats: int, env: dict):
     """A net above the threshold (the compiled engine): empty numba cache, then cached."""
     from petri.quick import PLAIN_MAX_STATES
 
@@ -157,9 +169,9 @@ def first_run(repeats: int):
         firsts, cached = [], []
         for i in range(max(1, repeats // 2)):
             cache = Path(tmp) / f"cache{i}"
-            env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_CACHE_DIR=str(cache))
-            firsts.append(_run(robobk("check", str(path)), env)[:2])
-            cached.append(_run(robobk("check", str(path)), env)[:2])
+            fresh = dict(env, NUMBA_CACHE_DIR=str(cache))
+            firsts.append(_run(robobk("check", str(path)), fresh)[:2])
+            cached.append(_run(robobk("check", str(path)), fresh)[:2])
     return {"net": f"philosophers({n})", "states": 3 ** n,
             "first_wall": _spread([w for w, _ in firsts]), "first_cpu": _spread([c for _, c in firsts]),
             "cached_wall": _spread([w for w, _ in cached]), "cached_cpu": _spread([c for _, c in cached])}
@@ -173,11 +185,14 @@ def bench_startup(quick: bool = False) -> dict:
     vp = verifypn()
     version = subprocess.run([vp, "-v"], capture_output=True, text=True).stdout.strip().splitlines()
     repeats = 3 if quick else 11
-    rows, load = bench_cases(vp, repeats)
+    with tempfile.TemporaryDirectory() as pycache:
+        env = python_env(pycache)
+        rows, load = bench_cases(vp, repeats, env)
+        threshold = threshold_figures(3 if quick else 5, env)
+        first = first_run(2 if quick else 4, env)
     return {"repeats": repeats, "rows": rows, "load": load, "verifypn": version[0] if version else vp,
-            "threshold": threshold_figures(3 if quick else 5), "plain_max_states": PLAIN_MAX_STATES,
-            "first_run": first_run(2 if quick else 4), "targets": TARGETS,
-            "seconds": time.perf_counter() - t0, "quick": quick}
+            "threshold": threshold, "plain_max_states": PLAIN_MAX_STATES, "first_run": first,
+            "targets": TARGETS, "seconds": time.perf_counter() - t0, "quick": quick}
 
 
 def _s(sp, d=3):
@@ -187,8 +202,8 @@ def _s(sp, d=3):
 def to_markdown(res: dict) -> str:
     t = res["targets"]
     ok = lambda c: "met" if c else "NOT met"  # noqa: E731
-    L = [f"Whole processes, wall and CPU seconds, median of {res['repeats']} rounds (min–max); in "
-         f"each round every case once, ours and {res['verifypn']} (`verifypn-linux64 "
+    L = [f"Whole processes (`python -m robobk.cli …`, bytecode cached as in an install), wall and "
+         f"CPU seconds, median of {res['repeats']} rounds (min–max); in each round every case once, ours and {res['verifypn']} (`verifypn-linux64 "
          f"{' '.join(VERIFYPN_ARGS)} model.pnml`) back to back. Load average (1 min) during the "
          f"rounds {res['load'][0]:.1f}–{res['load'][1]:.1f} on this machine's cores: under load "
          "the wall time includes waiting for a core, the CPU time does not.", "",

@@ -247,6 +247,7 @@ def _search(net, widths, max_states, give_up, t0):
     dsum = [sum(d for _, d in rule.delta[t]) for t in range(T)]
     disabled = _enabled_function(net, widths, offsets)
     firings = _firings_function(T, delta)
+    pairs = [(t, delta[t]) for t in range(T)]
     # Covering an ancestor proves unboundedness where enabling is monotone (no capacities, no
     # inhibitors).  Below a hand-over threshold the test waits: a search that ends within it
     # found finitely many states, so no marking covers an ancestor strictly, and one that does
@@ -276,8 +277,17 @@ def _search(net, widths, max_states, give_up, t0):
             i += 1
             continue
         fired |= en
-        edges += en.bit_count()
-        for t, d in firings(en):
+        k = en.bit_count()
+        edges += k
+        if k > 3:
+            out = firings(en)
+        else:  # few enabled: their bits one by one cost less than a lookup per byte
+            out = []
+            while en:
+                low = en & -en
+                out.append(pairs[low.bit_length() - 1])
+                en ^= low
+        for t, d in out:
             m2 = m + d
             if m2 in index:
                 continue

@@ -13,6 +13,7 @@ from petri.examples import counter_net, philosophers, producer_consumer, readers
 from petri.firing import fire_sequence
 from petri.io import load_net
 from petri.quick import plain_summary, summarise
+from petri.statespace import explore
 
 from . import test_statespace_fast as base
 
@@ -38,6 +39,31 @@ def assert_same(net, plain, compiled):
 def test_plain_search_equals_the_compiled_one(path):
     net = load_net(path)
     assert_same(net, summarise(net, engine="plain"), summarise(net, engine="compiled"))
+
+
+def explicit_figures(net, ss):
+    """The same figures from the explicit search with parent pointers (no numba: fast)."""
+    pb = ss.place_bounds()
+    return (ss.num_states, ss.num_edges, [(ss.markings[d], ss.trace_to(d)) for d in ss.deadlocks()],
+            [pb[p] for p in net.place_names], ss.max_tokens_per_marking(), ss.dead_transitions())
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(base.small_nets())
+def test_plain_agrees_with_the_explicit_search(net):
+    # the quick oracle (pure Python both): capacities, inhibitors, weights, pumping
+    a = base.outcome(lambda n: summarise(n, max_states=300, engine="plain"), net)
+    b = base.outcome(lambda n: explore(n, max_states=300), net)
+    assert a[0] == b[0]
+    if a[0] == "ok":
+        assert figures(a[1]) == explicit_figures(net, b[1])
+    elif a[0] == "unbounded":
+        assert a[1] == b[1]
+
+
+def test_feeding_net_agrees_with_the_explicit_search():
+    net = load_net(ROOT / "models" / "feeding.net.yaml")
+    assert figures(summarise(net)) == explicit_figures(net, explore(net))
 
 
 @pytest.mark.parametrize("net", [producer_consumer(3), readers_writers(3)], ids=lambda n: n.name)
