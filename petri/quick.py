@@ -295,16 +295,17 @@ def _search(net, widths, max_states, give_up, t0):
             if j >= stop:
                 if max_states is not None and j >= max_states:
                     if monotone and not on_the_fly:
-                        _find_pumping(net, states, parent, ptrans, totals, guard, widths, offsets)
+                        _find_pumping(net, states, parent, ptrans, _totals(states, widths, offsets),
+                                      guard, widths, offsets)
                     raise StateSpaceLimit(max_states, j + 1)
                 return None
             index[m2] = j
             states.append(m2)
             parent.append(i)
             ptrans.append(t)
-            tot = totals[i] + dsum[t]
-            totals.append(tot)
             if on_the_fly:
+                tot = totals[i] + dsum[t]
+                totals.append(tot)
                 low_sum = minsum[i]
                 minsum.append(tot if tot < low_sum else low_sum)
                 if tot > low_sum:
@@ -334,6 +335,8 @@ def _search(net, widths, max_states, give_up, t0):
         bounds.append(top)
     dls = [(unpack(states[d]), trace(d)) for d in deads]
     peak = 8 * len(states) * (4 + sum(w + 1 for w in widths) // 60)
+    if not on_the_fly:
+        totals = _totals(states, widths, offsets)
     return Summary(net, None, len(states), edges, depth, dls, bounds, max(totals),
                    [bool(fired >> t & 1) for t in range(T)], time.perf_counter() - t0, peak,
                    "plain")
@@ -346,6 +349,15 @@ def _overflowing(net, ovf, m, widths, offsets):
         if d > 0 and ((m >> offsets[i]) & ((1 << widths[i]) - 1)) + d >= 1 << widths[i]:
             raise _Overflow(i)
     raise AssertionError("an overflow bit with no overflowing place")  # pragma: no cover
+
+
+def _totals(states, widths, offsets):
+    """The number of tokens of each packed marking (its bit count when every field is one bit:
+    guard bits are clear)."""
+    if all(w == 1 for w in widths):
+        return [m.bit_count() for m in states]
+    fields = [(o, (1 << w) - 1) for o, w in zip(offsets, widths)]
+    return [sum((m >> o) & k for o, k in fields) for m in states]
 
 
 def _find_pumping(net, states, parent, ptrans, totals, guard, widths, offsets):
