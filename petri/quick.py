@@ -15,9 +15,8 @@ and the same shortest trace to each (the parent of a state is the first
 state, in breadth-first order, with a successor equal to it, by its first
 such transition), and the same pumping sequence for an unbounded net.
 
-The plain search packs a marking into one Python int, a field per place
-(``w`` value bits and a guard bit above them, always clear in a stored
-marking).  Whether a transition is enabled depends on each place's count
+The plain search packs a marking into one Python int, a field of ``w`` bits
+per place.  Whether a transition is enabled depends on each place's count
 alone (enough tokens, fewer than an inhibitor's weight, room under the
 capacity), so per group of places one table lookup gives the transitions
 the group disables, as a bitmask; a state's enabled set is the complement
@@ -25,9 +24,8 @@ of the or of a few lookups.  Firing adds one int (outputs minus inputs).
 A count that would no longer fit its field is also a table entry: the
 search then restarts with that field twice as wide (beyond
 :data:`petri.packing.MAX_WIDTH` bits it hands over to the compiled engine,
-which reports it).  The guard bits make "``m`` covers ``a``" three integer
-operations, so the unboundedness test (a marking strictly covering one of
-its ancestors, as in :mod:`petri.statespace`) is cheap.
+which reports it).  The unboundedness test is the one of
+:mod:`petri.statespace` (a marking strictly covering one of its ancestors).
 
 Examples
 --------
@@ -52,8 +50,10 @@ __all__ = ["Summary", "summarise", "plain_summary", "PLAIN_MAX_STATES"]
 PLAIN_MAX_STATES = 60_000
 #: Largest field, in bits, of the compiled engine (:data:`petri.packing.MAX_WIDTH`).
 _MAX_WIDTH = 48
-#: Bits of the packed marking one table lookup covers.
+#: Bits of the packed marking one table lookup covers; its table is made from tables of
+#: at most _SUB_BITS bits.
 _CHUNK_BITS = 12
+_SUB_BITS = 6
 
 
 @dataclass
@@ -163,6 +163,21 @@ def _place_masks(conds, w: int, shift_ovf: int):
     return bps, masks
 
 
+def _table(chunk, widths, offsets, base):
+    """The list ``value -> mask`` of fields ``chunk`` (``(place, breakpoints, masks)``),
+    the value read from bit ``base`` on."""
+    rows = [(0, 0)]
+    for p, bps, masks in chunk:
+        s = offsets[p] - base
+        rows = [(i | (x << s), mk | masks[bisect_right(bps, x)])
+                for i, mk in rows for x in range(1 << widths[p])]
+    top = offsets[chunk[-1][0]] + widths[chunk[-1][0]] - base
+    tab = [0] * (1 << top)
+    for i, mk in rows:
+        tab[i] = mk
+    return tab
+
+
 def _enabled_function(net: Net, widths, offsets):
     """``f(m)``: the or of the masks of every place's count in packed marking ``m``
     (bits ``0..T-1``: disabled transitions; ``T..2T-1``: firings that overflow)."""
@@ -176,14 +191,14 @@ def _enabled_function(net: Net, widths, offsets):
         if not chunk:
             return
         base = offsets[chunk[0][0]]
-        rows = [(0, 0)]
-        for p, bps, masks in chunk:
-            s = offsets[p] - base
-            rows = [(i | (x << s), mk | masks[bisect_right(bps, x)])
-                    for i, mk in rows for x in range(1 << widths[p])]
-        tab = [0] * (1 << cbits)
-        for i, mk in rows:
-            tab[i] = mk
+        tab, sub = None, []
+        for f in chunk + [None]:  # halves of at most _SUB_BITS bits, then their combinations
+            if f is None or (sub and offsets[f[0]] + widths[f[0]] - offsets[sub[0][0]] > _SUB_BITS):
+                part = _table(sub, widths, offsets, offsets[sub[0][0]])
+                tab = part if tab is None else [x | y for y in part for x in tab]
+                sub = []
+            if f is not None:
+                sub.append(f)
         name = f"t{len(env)}"
         env[name] = tab
         terms.append(f"{name}[(m >> {base}) & {(1 << cbits) - 1}]" if base else
@@ -195,7 +210,7 @@ def _enabled_function(net: Net, widths, offsets):
         if not any(masks):
             flush()
             continue
-        bits = widths[p] + 1
+        bits = widths[p]
         if bits > _CHUNK_BITS:  # too wide for a table: a binary search over its breakpoints
             flush()
             b, k = f"b{len(env)}", f"k{len(env)}"
@@ -211,26 +226,26 @@ def _enabled_function(net: Net, widths, offsets):
 
 
 class _Pairs(dict):
-    """``byte -> ((t, delta[t]), ...)`` for the transitions ``lo..lo+7`` set in the byte,
-    each entry made the first time that byte occurs (most never do)."""
+    """``v -> ((t, delta[t]), ...)`` for the transitions ``lo..lo+15`` whose bits are set in
+    the 16-bit value ``v``, each entry made the first time that value occurs."""
 
     def __init__(self, lo, pairs):
         super().__init__()
         self.lo, self.pairs = lo, pairs
 
     def __missing__(self, v):
-        out = self[v] = tuple(self.pairs[self.lo + b] for b in range(8) if v >> b & 1)
+        out = self[v] = tuple(self.pairs[self.lo + b] for b in range(16) if v >> b & 1)
         return out
 
 
 def _firings_function(T: int, delta):
     """``f(en)``: the pairs ``(t, delta[t])`` of the transitions set in bitmask ``en``,
-    in index order (one table lookup per byte of ``en``)."""
+    in index order (one lookup per 16 bits of ``en``)."""
     env, terms = {}, []
-    pairs = [(t, delta[t]) for t in range(T)] + [None] * 8
-    for lo in range(0, T, 8):
+    pairs = [(t, delta[t]) for t in range(T)] + [None] * 16
+    for lo in range(0, T, 16):
         env[f"d{lo}"] = _Pairs(lo, pairs)
-        terms.append(f"d{lo}[(en >> {lo}) & 255]" if lo else "d0[en & 255]")
+        terms.append(f"d{lo}[(en >> {lo}) & 65535]" if lo else "d0[en & 65535]")
     return eval("lambda en: " + (" + ".join(terms) or "()"), env)  # noqa: S307 - built from ints
 
 
@@ -240,8 +255,7 @@ def _search(net, widths, max_states, give_up, t0):
     offsets, o = [], 0
     for w in widths:
         offsets.append(o)
-        o += w + 1
-    guard = sum(1 << (offsets[p] + widths[p]) for p in range(P))
+        o += w
     full = (1 << T) - 1
     delta = [sum(d << offsets[i] for i, d in rule.delta[t]) for t in range(T)]
     dsum = [sum(d for _, d in rule.delta[t]) for t in range(T)]
@@ -262,19 +276,18 @@ def _search(net, widths, max_states, give_up, t0):
     index = {start: 0}
     stop = min(x for x in (max_states, give_up, float("inf")) if x is not None)
     deads, fired, edges, depth, level_end = [], 0, 0, 0, 1
-    i = 0
-    while i < len(states):
+    add_state, add_parent, add_trans = states.append, parent.append, ptrans.append
+    n = 1  # len(states)
+    for i, m in enumerate(states):  # the list grows as it is read: breadth first
         if i == level_end:
             depth += 1
-            level_end = len(states)
-        m = states[i]
+            level_end = n
         acc = disabled(m)
         en = full & ~acc
         if (acc >> T) & en:
             _overflowing(net, (acc >> T) & en, m, widths, offsets)
         if not en:
             deads.append(i)
-            i += 1
             continue
         fired |= en
         k = en.bit_count()
@@ -291,26 +304,26 @@ def _search(net, widths, max_states, give_up, t0):
             m2 = m + d
             if m2 in index:
                 continue
-            j = len(states)
+            j = n
             if j >= stop:
                 if max_states is not None and j >= max_states:
                     if monotone and not on_the_fly:
                         _find_pumping(net, states, parent, ptrans, _totals(states, widths, offsets),
-                                      guard, widths, offsets)
+                                      widths, offsets)
                     raise StateSpaceLimit(max_states, j + 1)
                 return None
             index[m2] = j
-            states.append(m2)
-            parent.append(i)
-            ptrans.append(t)
+            add_state(m2)
+            add_parent(i)
+            add_trans(t)
+            n += 1
             if on_the_fly:
                 tot = totals[i] + dsum[t]
                 totals.append(tot)
                 low_sum = minsum[i]
                 minsum.append(tot if tot < low_sum else low_sum)
                 if tot > low_sum:
-                    _check_pumping(net, states, parent, ptrans, j, guard, widths, offsets)
-        i += 1
+                    _check_pumping(net, states, parent, ptrans, j, widths, offsets)
     names = net.transition_names
 
     def unpack(m):
@@ -334,7 +347,7 @@ def _search(net, widths, max_states, give_up, t0):
             top = max((m >> offsets[p]) & mask for m in states)
         bounds.append(top)
     dls = [(unpack(states[d]), trace(d)) for d in deads]
-    peak = 8 * len(states) * (4 + sum(w + 1 for w in widths) // 60)
+    peak = 8 * len(states) * (4 + sum(widths) // 60)
     if not on_the_fly:
         totals = _totals(states, widths, offsets)
     return Summary(net, None, len(states), edges, depth, dls, bounds, max(totals),
@@ -353,14 +366,14 @@ def _overflowing(net, ovf, m, widths, offsets):
 
 def _totals(states, widths, offsets):
     """The number of tokens of each packed marking (its bit count when every field is one bit:
-    guard bits are clear)."""
+    the fields are packed without gaps)."""
     if all(w == 1 for w in widths):
         return [m.bit_count() for m in states]
     fields = [(o, (1 << w) - 1) for o, w in zip(offsets, widths)]
     return [sum((m >> o) & k for o, k in fields) for m in states]
 
 
-def _find_pumping(net, states, parent, ptrans, totals, guard, widths, offsets):
+def _find_pumping(net, states, parent, ptrans, totals, widths, offsets):
     """The pumping test of every stored state, in breadth-first order (the order in which
     the search would have made it)."""
     minsum = [totals[0]]
@@ -368,20 +381,22 @@ def _find_pumping(net, states, parent, ptrans, totals, guard, widths, offsets):
         low = minsum[parent[d]]
         minsum.append(min(low, totals[d]))
         if totals[d] > low:
-            _check_pumping(net, states, parent, ptrans, d, guard, widths, offsets)
+            _check_pumping(net, states, parent, ptrans, d, widths, offsets)
 
 
-def _check_pumping(net, states, parent, ptrans, d, guard, widths, offsets):
+def _check_pumping(net, states, parent, ptrans, d, widths, offsets):
     """Raise :class:`Unbounded` when state ``d`` strictly covers one of its ancestors."""
     m = states[d]
-    mg = m | guard
+    fields = [(o, (1 << w) - 1) for o, w in zip(offsets, widths)]
+    ones = all(w == 1 for w in widths)  # then "m covers a" is "a has no bit m lacks"
+    mine = [(m >> o) & k for o, k in fields]
     a = parent[d]
     while a >= 0:
         am = states[a]
-        if (mg - am) & guard == guard and m != am:
-            grow = [net.place_names[p] for p in range(len(widths))
-                    if (m >> offsets[p]) & ((1 << widths[p]) - 1)
-                    > (am >> offsets[p]) & ((1 << widths[p]) - 1)]
+        if m != am and (not am & ~m if ones else
+                        all(x >= (am >> o) & k for x, (o, k) in zip(mine, fields))):
+            grow = [net.place_names[p] for p, (o, k) in enumerate(fields)
+                    if mine[p] > (am >> o) & k]
             names, out, s = net.transition_names, [], d
             while s > 0:
                 out.append(names[ptrans[s]])
