@@ -177,6 +177,26 @@ def first_run(repeats: int, env: dict):
             "cached_wall": _spread([w for w, _ in cached]), "cached_cpu": _spread([c for _, c in cached])}
 
 
+def instructions(cmd, env=None):
+    """Instructions the whole process executes (valgrind's callgrind, millions): unlike the
+    times, the same under any load; ``None`` without valgrind."""
+    if not shutil.which("valgrind"):
+        return None
+    r = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", *cmd],
+                       capture_output=True, text=True, cwd=ROOT, env=env, timeout=1800)
+    m = re.search(r"Collected : (\d+)", r.stderr)
+    return int(m.group(1)) / 1e6 if m else None
+
+
+def instruction_counts(vp: str, env: dict) -> dict:
+    out = {"help": {"ours": instructions(robobk("--help"), env)},
+           "check feeding": {"ours": instructions(robobk("check", str(FEEDING)), env)}}
+    for d in sorted(p.parent for p in MCC.glob("*/model.pnml")):
+        out[d.name] = {"ours": instructions(robobk("check", "--json", str(d / "model.pnml")), env),
+                       "verifypn": instructions([vp, *VERIFYPN_ARGS, str(d / "model.pnml")])}
+    return out
+
+
 def bench_startup(quick: bool = False) -> dict:
     """Measure; returns a JSON-ready dict (rendered by :func:`to_markdown`)."""
     from petri.quick import PLAIN_MAX_STATES
@@ -189,9 +209,11 @@ def bench_startup(quick: bool = False) -> dict:
         env = python_env(pycache)
         rows, load = bench_cases(vp, repeats, env)
         threshold = threshold_figures(3 if quick else 5, env)
+        counts = instruction_counts(vp, env)
         first = first_run(2 if quick else 4, env)
     return {"repeats": repeats, "rows": rows, "load": load, "verifypn": version[0] if version else vp,
             "threshold": threshold, "plain_max_states": PLAIN_MAX_STATES, "first_run": first,
+            "instructions": counts,
             "targets": TARGETS, "seconds": time.perf_counter() - t0, "quick": quick}
 
 
@@ -234,6 +256,15 @@ def to_markdown(res: dict) -> str:
           f"{ok(worst['over_verifypn_wall'] <= t['over_verifypn_wall'])}; in CPU time "
           f"{worst_cpu['over_verifypn_cpu']:+.3f} s on {worst_cpu['case']}, "
           f"{ok(worst_cpu['over_verifypn_cpu'] <= t['over_verifypn_wall'])}."]
+    ins = res.get("instructions") or {}
+    if any(v.get("ours") for v in ins.values()):
+        L += ["", "Instructions executed by the whole process (valgrind's callgrind, millions; "
+              "unlike the times, independent of the load; one run each):", "",
+              "| case | ours M | verifypn M | ours / verifypn |", "|---|---|---|---|"]
+        for name, v in ins.items():
+            o, t = v.get("ours"), v.get("verifypn")
+            L.append(f"| {name} | {o:,.0f} | {'' if t is None else f'{t:,.0f}'} | "
+                     f"{'' if not t else f'{o / t:.1f}×'} |")
     th = res["threshold"]
     L += ["", f"The plain search's threshold (`petri.quick.PLAIN_MAX_STATES` = "
           f"{res['plain_max_states']:,} states): the compiled engine's start-up is "
