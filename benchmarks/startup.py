@@ -44,7 +44,7 @@ def verifypn() -> str:
     path = os.environ.get("VERIFYPN") or shutil.which("verifypn-linux64")
     if not path or not os.access(path, os.X_OK):
         raise RuntimeError("verifypn not found: set VERIFYPN to the verifypn-linux64 binary or put "
-                           "it on the PATH (build: docs/benchmarks.md, 'Peers')")
+                           "it on the PATH (how to build it: docs/verification.md, 'Performance')")
     return path
 
 
