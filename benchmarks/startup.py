@@ -117,13 +117,14 @@ _RATE = r"""
 import json, sys, time
 sys.path.insert(0, {root!r})
 from petri.io import load_net
-from petri.quick import summarise
+from petri.quick import plain_summary, summarise
 net = load_net({path!r})
 summarise(net, engine="compiled")          # kernels loaded: the search alone below
 out = {{}}
-for engine in ("plain", "compiled"):
+for engine, search in (("plain", lambda: plain_summary(net, give_up=10**9)),  # as auto runs it
+                       ("compiled", lambda: summarise(net, engine="compiled"))):
     t = time.process_time()
-    s = summarise(net, engine=engine)
+    s = search()
     out[engine] = time.process_time() - t
 out["states"] = s.states
 print(json.dumps(out))

@@ -153,8 +153,8 @@ def check_name(name: str, file, where, what: str = "a name") -> str:
 
 def excerpt(value, limit: int = EXCERPT_CHARS) -> str:
     """A short, printable quotation of user data for an error message."""
-    if isinstance(value, str) and len(value) <= limit and value.isprintable():
-        return repr(value)  # the common case, quick: readers quote every element id they meet
+    if isinstance(value, str) and value.isprintable():  # the common case, quick: readers
+        return repr(value if len(value) <= limit else value[:limit] + "…")  # quote every id
     s = value if isinstance(value, str) else repr(value)
     s = _CONTROL.sub("?", s)
     s = "".join(c if c.isprintable() else "?" for c in s)

@@ -54,6 +54,8 @@ _MAX_WIDTH = 48
 #: at most _SUB_BITS bits.
 _CHUNK_BITS = 12
 _SUB_BITS = 6
+#: Above this many bits of marking the tables are filled as values occur.
+_EAGER_BITS = 128
 
 
 @dataclass
@@ -163,6 +165,23 @@ def _place_masks(conds, w: int, shift_ovf: int):
     return bps, masks
 
 
+class _Lazy(dict):
+    """``chunk value -> mask`` made the first time the value occurs, from the tables of the
+    chunk's parts (for nets with many places, whose whole tables would cost more to make
+    than the few values a search meets)."""
+
+    def __init__(self, parts):
+        super().__init__()
+        self.parts = parts  # (shift in the chunk, its mask, its table)
+
+    def __missing__(self, v):
+        mk = 0
+        for s, k, tab in self.parts:
+            mk |= tab[(v >> s) & k]
+        self[v] = mk
+        return mk
+
+
 def _table(chunk, widths, offsets, base):
     """The list ``value -> mask`` of fields ``chunk`` (``(place, breakpoints, masks)``),
     the value read from bit ``base`` on."""
@@ -186,19 +205,27 @@ def _enabled_function(net: Net, widths, offsets):
     terms = []
     chunk, cbits = [], 0
 
+    lazy = sum(widths) > _EAGER_BITS
+
     def flush():
         nonlocal chunk, cbits
         if not chunk:
             return
         base = offsets[chunk[0][0]]
-        tab, sub = None, []
-        for f in chunk + [None]:  # halves of at most _SUB_BITS bits, then their combinations
+        parts, sub = [], []
+        for f in chunk + [None]:  # parts of at most _SUB_BITS bits
             if f is None or (sub and offsets[f[0]] + widths[f[0]] - offsets[sub[0][0]] > _SUB_BITS):
-                part = _table(sub, widths, offsets, offsets[sub[0][0]])
-                tab = part if tab is None else [x | y for y in part for x in tab]
+                b = offsets[sub[0][0]]
+                parts.append((b - base, _table(sub, widths, offsets, b)))
                 sub = []
             if f is not None:
                 sub.append(f)
+        if lazy and len(parts) > 1:
+            tab = _Lazy([(s, len(t) - 1, t) for s, t in parts])
+        else:  # the whole table, combined from its parts
+            tab = parts[0][1]
+            for _, part in parts[1:]:
+                tab = [x | y for y in part for x in tab]
         name = f"t{len(env)}"
         env[name] = tab
         terms.append(f"{name}[(m >> {base}) & {(1 << cbits) - 1}]" if base else
