@@ -20,7 +20,7 @@ __all__ = ["register"]
 
 def register(subparsers) -> None:
     from ..argtypes import integer, number
-    from ..vision.calibration import HANDEYE_LIMITS
+    from ..vision.limits import CAPTURE_LIMITS, HANDEYE_LIMITS
 
     p = subparsers.add_parser("calibrate", help="calibrate the arm camera (intrinsics, hand-eye)",
                               description="Camera calibration into ROS camera_info YAML (docs/vision.md).")
@@ -48,8 +48,6 @@ def register(subparsers) -> None:
                    f"({lo_deg:g}..{hi_deg:g}; default {HANDEYE_LIMITS['spread_deg']:g})")
     _board(h)
     h.set_defaults(func=run_handeye)
-    from ..vision.capture import CAPTURE_LIMITS
-
     lo, hi = CAPTURE_LIMITS["views"]
     c = sub.add_parser("capture", help="move the arm through planned poses and take the hand-eye "
                                        "views (writes DIR/views.yaml and the images)",

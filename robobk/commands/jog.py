@@ -26,7 +26,6 @@ import math
 import sys
 from pathlib import Path
 
-import numpy as np
 
 __all__ = ["register", "run", "JogSession"]
 
@@ -62,6 +61,7 @@ class JogSession:
         print(text, file=self.out, flush=True)
 
     def q(self) -> np.ndarray:
+        import numpy as np
         return np.asarray(self.plant.joint_state().q, dtype=float)
 
     def run(self, lines) -> int:
@@ -75,6 +75,7 @@ class JogSession:
         return 0
 
     def command(self, line: str, n: int = 0) -> None:
+        import numpy as np
         from ..errors import PlantFault, RobobkError
 
         words = line.split()
@@ -103,6 +104,7 @@ class JogSession:
             self.say(f"refused (line {n}): {exc}; nothing moved")
 
     def move(self, goal, what) -> None:
+        import numpy as np
         from ..errors import RobobkError
         from ..motion import trapezoid
         from ..vision.capture import _wait_move
@@ -121,6 +123,7 @@ class JogSession:
         self.say(f"{what}: at {_fmt(self.q())}")
 
     def learn(self, name: str) -> None:
+        import numpy as np
         from ..errors import RobobkError
 
         if self.teach is None:
@@ -176,6 +179,7 @@ def write_taught_pose(path, name: str, joints_deg) -> None:
 
 
 def run(args) -> int:
+    import numpy as np
     from ..config.options import load_options
     from ..config.poses import load_poses
     from ..config.scenario import default_scenario

@@ -50,9 +50,7 @@ __all__ = ["CalibrationError", "parse_board", "board_points", "find_corners", "r
 #: this from DH frame 3 is not a mount; ``spread_mm`` / ``spread_deg`` — the default largest
 #: spread of the board's pose in the base frame over the views (the board stays put) and
 #: their allowed ranges.
-HANDEYE_LIMITS = {"min_turn_deg": 5.0, "min_axis_deg": 15.0, "max_mount_m": 0.3,
-                  "spread_mm": 5.0, "spread_mm_range": (0.1, 50.0),
-                  "spread_deg": 2.0, "spread_deg_range": (0.05, 20.0)}
+from .limits import HANDEYE_LIMITS  # noqa: E402  (plain data, read by the command line too)
 
 
 class CalibrationError(RobobkError):

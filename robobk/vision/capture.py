@@ -34,7 +34,7 @@ __all__ = ["plan_views", "capture_views", "CAPTURE_LIMITS"]
 
 #: the pattern's reach from the centre pose (degrees) and its bounds: the moves stay small,
 #: near a pose the model checks (``--views`` within ``views``, the spreads fixed here)
-CAPTURE_LIMITS = {"views": (3, 40), "default_views": 12, "j1_deg": 10.0, "j23_deg": 6.0}
+from .limits import CAPTURE_LIMITS  # noqa: E402  (plain data, read by the command line too)
 
 #: plant events that end a capture (anything but the end of a move)
 _FAULTS = ("estop_pressed", "limit", "fault", "link_lost", "stall", "collision",
