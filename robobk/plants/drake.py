@@ -504,7 +504,8 @@ class DrakePlant(SimulatedDrives):
         image = None
         if self.camera_on:
             img = self.sensor.color_image_output_port().Eval(self.sensor_context)
-            image = np.array(img.data[:, :, :3], copy=True)
+            # the pinhole render, through the lens of models/camera.yaml (its distortion)
+            image = self.cam.distort(np.array(img.data[:, :, :3], copy=True))
         return CameraFrame(self.t, image, truth)
 
     def _truth(self) -> dict:

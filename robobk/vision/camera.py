@@ -13,6 +13,19 @@ each matrix as ``{rows, cols, data}``), plus one key ROS ignores:
     ``quaternion_xyzw``, as easy_handeye writes an eye-in-hand result, and
     ``parent: dh3``.  Optical frame: x right, y down, z along the view.
 
+Ranges (:data:`CAMERA_RANGES`, checked when the file is loaded; one message naming the key,
+what was expected and what was found, exit 2 before anything moves): the image from
+320 × 240 to 1920 × 1080; a horizontal field of view (``2·atan(w / 2fx)``) from 74° — a
+150 mm face fills the image at the nearest distance the arm takes it to, 0.1 m — to 120°,
+beyond which plumb_bob no longer models a lens; square pixels (fy / fx within 5 %); the
+principal point within 10 % of the image size of its centre; the distortion coefficients
+``k1, k2, p1, p2, k3`` within ±1, ±1, ±0.05, ±0.05, ±1.
+
+Distortion: a frame from a lens with distortion is remapped to the pinhole image of the same
+``K`` (:meth:`CameraModel.undistort`) before any detector reads it, and the simulated camera
+renders the pinhole image and distorts it with the same coefficients
+(:meth:`CameraModel.distort`), so the simulation sees what the lens would.
+
 Examples
 --------
 >>> cam = load_camera()
@@ -36,9 +49,19 @@ from ..config.paths import MODELS_DIR
 from ..errors import DataFileError
 
 __all__ = ["CameraModel", "load_camera", "save_camera", "camera_pose", "CAMERA_FILE",
-           "quat_to_matrix", "matrix_to_quat"]
+           "quat_to_matrix", "matrix_to_quat", "CAMERA_RANGES", "check_camera"]
 
 CAMERA_FILE = MODELS_DIR / "camera.yaml"
+
+#: what a camera file may hold (see the module notes): (low, high) each
+CAMERA_RANGES = {
+    "image_width": (320, 1920),
+    "image_height": (240, 1080),
+    "hfov_deg": (74.0, 120.0),
+    "fy_over_fx": (0.95, 1.05),
+    "principal_point_off_centre": (0.0, 0.10),     # of the image's width / height
+    "distortion": ((-1.0, 1.0), (-1.0, 1.0), (-0.05, 0.05), (-0.05, 0.05), (-1.0, 1.0)),
+}
 
 
 def quat_to_matrix(q):
@@ -98,6 +121,89 @@ class CameraModel:
 
     def with_mount(self, X_3C):
         return replace(self, X_3C=np.asarray(X_3C, float).copy())
+
+    @property
+    def hfov_deg(self) -> float:
+        """The horizontal field of view of the pinhole image (degrees)."""
+        return math.degrees(2 * math.atan(self.width / (2 * self.fx)))
+
+    @property
+    def distorted(self) -> bool:
+        return any(abs(d) > 0 for d in self.dist)
+
+    def _maps(self, which):
+        """cv2.remap maps (cached): ``undistort`` reads the lens's image at each pinhole pixel,
+        ``distort`` the pinhole image at each of the lens's pixels."""
+        import cv2
+
+        cache = self.__dict__.setdefault("_map_cache", {})
+        if which not in cache:
+            K, D, size = self.K, np.asarray(self.dist, float), (self.width, self.height)
+            if which == "undistort":
+                cache[which] = cv2.initUndistortRectifyMap(K, D, None, K, size, cv2.CV_32FC1)
+            else:
+                u, v = np.meshgrid(np.arange(self.width, dtype=np.float64),
+                                   np.arange(self.height, dtype=np.float64))
+                raw = np.stack([u.ravel(), v.ravel()], -1).reshape(-1, 1, 2)
+                ideal = cv2.undistortPoints(raw, K, D, P=K).reshape(self.height, self.width, 2)
+                cache[which] = (ideal[..., 0].astype(np.float32), ideal[..., 1].astype(np.float32))
+        return cache[which]
+
+    def undistort(self, image):
+        """The pinhole image (this ``K``, no distortion) of a frame the lens took; the frame
+        itself when the file has no distortion."""
+        if not self.distorted or image is None:
+            return image
+        import cv2
+        mx, my = self._maps("undistort")
+        return cv2.remap(np.ascontiguousarray(image), mx, my, cv2.INTER_LINEAR,
+                         borderMode=cv2.BORDER_REPLICATE)
+
+    def distort(self, image):
+        """What the lens shows of a pinhole image (the simulated camera's render); the image
+        itself when the file has no distortion.  Pixels the pinhole image does not cover (the
+        corners, under barrel distortion) repeat its edge."""
+        if not self.distorted or image is None:
+            return image
+        import cv2
+        mx, my = self._maps("distort")
+        return cv2.remap(np.ascontiguousarray(image), mx, my, cv2.INTER_LINEAR,
+                         borderMode=cv2.BORDER_REPLICATE)
+
+
+def check_camera(cam: CameraModel, path, where=lambda key: f"key {key!r}") -> None:
+    """Refuse a camera outside :data:`CAMERA_RANGES` (:class:`DataFileError`, one message)."""
+    r = CAMERA_RANGES
+
+    def refuse(key, expected, found):
+        raise DataFileError(path, where(key), expected, found)
+
+    for key, n in (("image_width", cam.width), ("image_height", cam.height)):
+        lo, hi = r[key]
+        if not lo <= n <= hi:
+            refuse(key, f"{lo}..{hi} px", str(n))
+    lo, hi = r["hfov_deg"]
+    if not lo <= cam.hfov_deg <= hi:
+        refuse("camera_matrix", f"a horizontal field of view {lo:g}..{hi:g} deg (2·atan(width / "
+               f"2·fx); a 150 mm face fills {lo:g} deg at 0.1 m)",
+               f"{cam.hfov_deg:.1f} deg (fx = {cam.fx:g} px, width {cam.width})")
+    lo, hi = r["fy_over_fx"]
+    if not lo <= cam.fy / cam.fx <= hi:
+        refuse("camera_matrix", f"square pixels: fy / fx within {lo:g}..{hi:g}",
+               f"fx = {cam.fx:g}, fy = {cam.fy:g}")
+    off = r["principal_point_off_centre"][1]
+    if (abs(cam.cx - (cam.width - 1) / 2) > off * cam.width
+            or abs(cam.cy - (cam.height - 1) / 2) > off * cam.height):
+        refuse("camera_matrix", f"the principal point within {off:.0%} of the image size of its "
+               f"centre ({(cam.width - 1) / 2:g}, {(cam.height - 1) / 2:g})",
+               f"({cam.cx:g}, {cam.cy:g})")
+    dist = tuple(cam.dist) + (0.0,) * max(0, 5 - len(cam.dist))
+    if len(cam.dist) > 5:
+        refuse("distortion_coefficients", "plumb_bob: 5 coefficients k1, k2, p1, p2, k3",
+               f"{len(cam.dist)} coefficients")
+    for name, d, (lo, hi) in zip(("k1", "k2", "p1", "p2", "k3"), dist, r["distortion"]):
+        if not lo <= d <= hi:
+            refuse("distortion_coefficients", f"{name} within {lo:g}..{hi:g}", f"{d:g}")
 
 
 def camera_pose(q, camera: CameraModel, arm=None) -> np.ndarray:
@@ -173,8 +279,10 @@ def load_camera(path=None) -> CameraModel:
     if not (np.isfinite(K).all() and all(math.isfinite(d) for d in dist)):
         raise DataFileError(path, at("camera_matrix"), "finite intrinsics and distortion",
                             f"K={K.ravel().tolist()}, distortion={list(dist)}")
-    return CameraModel(w, h, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]), dist, X,
-                       str(doc.get("camera_name", "arm_camera")))
+    cam = CameraModel(w, h, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]), dist, X,
+                      str(doc.get("camera_name", "arm_camera")))
+    check_camera(cam, path, at)
+    return cam
 
 
 def save_camera(camera: CameraModel, path, comment: str | None = None, extra: dict | None = None):

@@ -60,6 +60,7 @@ class Vision:
         self.last_food = None
         self._last_frame = None
         self._tracked = None
+        self._pixels = (None, None)     # (frame, its pinhole image)
 
     @property
     def name(self) -> str:
@@ -91,6 +92,15 @@ class Vision:
         self.detector.reset()
         self.track.moved()
 
+    def pixels(self, frame):
+        """``frame``'s image as the pinhole camera of :attr:`camera` sees it: undistorted when
+        the camera file has a lens distortion (cached per frame), else the image itself."""
+        if frame is None or frame.image is None:
+            return None
+        if self._pixels[0] is not frame:
+            self._pixels = (frame, self.camera.undistort(frame.image))
+        return self._pixels[1]
+
     def faces(self, frame, q=None):
         """Raw detections in ``frame`` (most confident first, every face); cached per frame.
 
@@ -102,7 +112,7 @@ class Vision:
             return self.last_faces
         self._last_frame = frame
         self.frames += 1
-        self.last_faces = self.detector.detect(frame.image, fx=self.camera.fx)
+        self.last_faces = self.detector.detect(self.pixels(frame), fx=self.camera.fx)
         chosen = self.last_faces
         if self.target is not None and q is not None:
             chosen = self.target.choose(self.last_faces, q, frame.time)
@@ -124,7 +134,8 @@ class Vision:
         if frame is None or frame.image is None:
             return None
         X_WC = camera_pose(q, self.camera, self.arm)
-        self.last_food = find_food(frame.image, self.camera, X_WC, bowl_W, radius_m, self.params.food)
+        self.last_food = find_food(self.pixels(frame), self.camera, X_WC, bowl_W, radius_m,
+                                   self.params.food)
         return self.last_food
 
     def predicted_pixel(self, q, point_W):
