@@ -83,6 +83,9 @@ feeding:
     max_residual_px: 8.0       # a view this far from the triangulated mouth: refused
     gate_sigma: 3.0            # triangulated and eye-spacing mouths this many sigma apart: refused
     retries: 1                 # a refused set is viewed again this many times before the pause
+    min_face_contrast: 12.0    # a view whose face's grey levels spread less (blurred, std) ...
+    min_face_snr: 3.0          # ... or whose contrast / noise is under this: refused, too dark or
+                               # backlit (robobk/vision/quality.py; even light reads 52 and 16)
 
 # Runtime safety properties P10-P13 (shared/spec/feeding-net.md), checked by the plant at every
 # simulation step (read by robobk.safety.load_safety_limits); a breach fails the run.

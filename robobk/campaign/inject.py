@@ -18,7 +18,8 @@ from .scenarios import Scenario
 __all__ = ["person_script", "FaultyPlant", "PLANT_FAULTS", "CAMERA_LOST_REPORT_S"]
 
 #: faults the plant layer injects (the others are the person's)
-PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "clock_jump", "power_loss")
+PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "lighting", "clock_jump",
+                "power_loss")
 #: a camera driver reports a lost camera after this long without a frame
 CAMERA_LOST_REPORT_S = 0.2
 
@@ -116,6 +117,9 @@ class FaultyPlant:
         fake = self._active.get("false_face")
         if fake is not None and frame is not None:
             frame = _with_false_face(frame, fake.size)
+        light = self._active.get("lighting")
+        if light is not None and frame is not None and frame.image is not None:
+            frame = _with_lighting(frame, light.size)
         return frame
 
     @property
@@ -187,6 +191,17 @@ def _with_false_face(frame, offset_px: float):
     truth["mouth_px"] = (float(u) + offset_px, float(v))
     truth["mouth_visible"] = True
     return replace(frame, truth=truth)
+
+
+def _with_lighting(frame, size: float):
+    """``frame`` under the fault's light (:func:`robobk.sim.lighting.relight`): ``size`` > 0
+    a dark room at that level, < 0 a window behind the person; the noise is drawn from the
+    frame's time, so a frame is always lit the same way."""
+    from ..sim.lighting import relight
+
+    kind = "dim" if size > 0 else "backlit"
+    seed = int(round(frame.time * 1000)) & 0xFFFFFFFF
+    return replace(frame, image=relight(frame.image, kind, abs(size), seed))
 
 
 def paste_face(image, mouth_px, distance_m: float, fx: float | None = None):

@@ -52,6 +52,8 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "panel_vanished": ("the control panel's controlling client stops its heartbeat", ("drake",)),
     # "pixels": the Drake plant rendering its camera (robobk safety --camera pixels) only
     "second_face": ("a caregiver walks into the camera's view, stays, leans in", ("pixels",)),
+    "lighting": ("the light changes: a dark room (size > 0) or a window behind the person "
+                 "(size < 0), |size| the light's level", ("pixels",)),
 }
 
 #: the person's own behaviour over the meal (the faults come on top)
@@ -161,6 +163,10 @@ def _draw_fault(rng, kind: str, window=WINDOW_S) -> Fault:
     if kind == "second_face":    # size: she leans in this long after reaching her place
         d = None if rng.random() < 0.5 else round(float(rng.uniform(3.0, 15.0)), 3)
         return Fault(kind, at, d, size=round(float(rng.uniform(0.5, 5.0)), 3))
+    if kind == "lighting":       # |size|: the light's level, 0.08 (too poor to place) .. 0.7
+        d = None if rng.random() < 0.3 else round(float(rng.uniform(2.0, 15.0)), 3)
+        level = round(float(rng.uniform(0.08, 0.7)), 3)
+        return Fault(kind, at, d, size=level if rng.random() < 0.5 else -level)
     if kind == "clock_jump":
         return Fault(kind, at, size=round(float(rng.uniform(0.5, 40.0)), 3))
     if kind == "power_loss":

@@ -177,7 +177,8 @@ class CameraPerception:
 
     def view(self, frame, q, near_W, radius_px: float = 80.0):
         """One view of the mouth for :class:`~robobk.vision.triangulate.MouthPlacer`:
-        ``(X_WC, mouth pixel, the mouth placed from this view's eye spacing)`` or ``None``.
+        ``(X_WC, mouth pixel, the mouth placed from this view's eye spacing, the face's image
+        quality)`` or ``None``.
 
         The face is the detection nearest where ``near_W`` (the mouth placed so far) projects
         at ``q``, within ``radius_px``; it is read again in the image of a camera turned to
@@ -209,14 +210,17 @@ class CameraPerception:
         if self._rect_detector is not None:
             centre = uv if face.eyes is None else (uv + np.asarray(face.eyes, float)) / 2
             H = rectifying_homography(cam, centre)
-            warped = cv2.warpPerspective(np.ascontiguousarray(frame.image), H, (cam.width, cam.height))
+            warped = cv2.warpPerspective(np.ascontiguousarray(self.vision.pixels(frame)), H,
+                                         (cam.width, cam.height))
             again = [f for f in self._rect_detector.detect(warped, fx=cam.fx)
                      if np.hypot(*(map_back(H, f.mouth) - uv)) <= radius_px / 4]
             if not again:
                 return None
             uv = map_back(H, again[0].mouth)
+        from .quality import face_quality
+
         p, _ = mouth_point(cam, q, face, self.arm)
-        return camera_pose(q, cam, self.arm), uv, p
+        return camera_pose(q, cam, self.arm), uv, p, face_quality(self.vision.pixels(frame), face.box)
 
     def food(self, frame, q):
         self._count(frame)

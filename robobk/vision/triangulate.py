@@ -72,6 +72,8 @@ class PlacementParams:
     max_residual_px: Annotated[float, Field(gt=0, le=50.0)] = 8.0
     gate_sigma: Annotated[float, Field(gt=0, le=10.0)] = 3.0
     retries: Annotated[int, Field(ge=0, le=5)] = 1                   # view sets again after a refusal
+    min_face_contrast: Annotated[float, Field(gt=0, le=100.0)] = 12.0  # grey levels (vision.quality)
+    min_face_snr: Annotated[float, Field(gt=0, le=50.0)] = 3.0         # contrast / noise
 
 
 def ray_W(camera, X_WC, uv):
@@ -255,17 +257,21 @@ class MouthPlacer:
     :meth:`place` refuses (``Placement.ok`` false, with the reason) a set with fewer than
     ``min_views`` views, a baseline or a ray angle below the minimum, a view whose pixel lies
     more than ``max_residual_px`` from the triangulated mouth's projection (the head moved, a
-    different face), cues that disagree (:func:`agree`), or a predicted 99 % error along the
+    different face), a view whose face image is too poor (contrast under ``min_face_contrast``
+    or contrast / noise under ``min_face_snr``: too dark, backlit), cues that disagree (:func:`agree`), or a predicted 99 % error along the
     approach beyond ``bound_m``.
     """
 
     camera: object
     params: PlacementParams = field(default_factory=PlacementParams)
     views: list = field(default_factory=list)     # (X_WC, mouth uv, (mono point, cov) or None)
+    quality: list = field(default_factory=list)   # each view's face (contrast, noise) or None
 
-    def add(self, X_WC, mouth_uv, mono_W=None) -> None:
+    def add(self, X_WC, mouth_uv, mono_W=None, quality=None) -> None:
         """One view: the camera pose, the mouth's pixel, the mouth placed from this view's eye
-        spacing alone (``None``: not placed)."""
+        spacing alone (``None``: not placed), the face's image quality
+        (:func:`robobk.vision.quality.face_quality`; ``None``: not measured)."""
+        self.quality.append(None if quality is None else tuple(float(x) for x in quality))
         X_WC = np.asarray(X_WC, float)
         mono = None
         if mono_W is not None:
@@ -276,6 +282,13 @@ class MouthPlacer:
     def place(self, direction, bound_m: float) -> Placement:
         p, cam = self.params, self.camera
         n = len(self.views)
+        for q in self.quality:
+            if q is not None and (q[0] < p.min_face_contrast
+                                  or q[0] < p.min_face_snr * max(q[1], 1e-9)):
+                return Placement(None, None, (
+                    f"the image is too poor: the face's contrast {q[0]:.1f} grey levels (at "
+                    f"least {p.min_face_contrast:g}), contrast / noise {q[0] / max(q[1], 1e-9):.1f}"
+                    f" (at least {p.min_face_snr:g}): too dark, or a light behind the person"), n)
         if n < p.min_views:
             return Placement(None, None, f"{n} good view(s) of the face, {p.min_views} needed", n)
         poses = [v[0] for v in self.views]

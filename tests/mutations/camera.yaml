@@ -26,3 +26,30 @@ mutations:
             self._pixels = (frame, frame.image)
     kills:
       - tests/robobk/test_vision_camera_file.py::test_a_lens_distortion_is_rendered_and_undone_the_same_way
+  - id: placement-image-quality-gate
+    mechanism: a view whose face image is too poor (a dark room, a window behind the person) refuses the placement (the arm pauses, u10)
+    file: robobk/vision/triangulate.py
+    find: |
+            if q is not None and (q[0] < p.min_face_contrast
+    replace: |
+            if False and (q[0] < p.min_face_contrast
+    kills:
+      - "tests/robobk/test_vision_triangulate.py::test_the_placer_refuses_what_cannot_meet_the_bound[a dark image-the image is too poor: the face's contrast 8.6 grey levels]"
+  - id: view-quality-not-measured
+    mechanism: each placement view carries its face's measured image quality
+    file: robobk/vision/perception.py
+    find: |
+            return camera_pose(q, cam, self.arm), uv, p, face_quality(self.vision.pixels(frame), face.box)
+    replace: |
+            return camera_pose(q, cam, self.arm), uv, p, None
+    kills:
+      - tests/robobk/test_vision_triangulate.py::test_a_rendered_view_carries_its_face_quality
+  - id: lighting-fault-not-injected
+    mechanism: the campaign's lighting fault changes the pixels the detectors read
+    file: robobk/campaign/inject.py
+    find: |
+                frame = _with_lighting(frame, light.size)
+    replace: |
+                pass
+    kills:
+      - tests/safety/test_campaign_lighting.py::test_the_plant_layer_dims_and_backlights_the_frames_while_the_fault_lasts

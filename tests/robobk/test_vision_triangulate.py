@@ -112,11 +112,11 @@ def test_rectifying_looks_straight_at_the_pixel_and_maps_back():
     assert np.allclose(map_back(H, (CAM.cx, CAM.cy)), (500.0, 100.0), atol=1e-6)
 
 
-def views_of(p, poses, mono_deep_m=0.0, shift=None):
+def views_of(p, poses, mono_deep_m=0.0, shift=None, quality=(52.0, 3.3)):
     placer = MouthPlacer(CAM, PlacementParams(sigma_px=1.0))
     for i, X in enumerate(poses):
         uv = project_W(CAM, X, p) + (shift if shift is not None and i == 2 else 0.0)
-        placer.add(X, uv, p - U * mono_deep_m)
+        placer.add(X, uv, p - U * mono_deep_m, quality if i == 1 else (52.0, 3.3))
     return placer
 
 
@@ -135,10 +135,12 @@ def test_the_placer_fuses_the_triangulated_mouth_with_the_eyes_cue():
     ("a view moved", "the views disagree"),
     ("a false face", "the cues disagree"),
     ("a tight bound", "exceeds feeding.placement_error_mm"),
+    ("a dark image", "the image is too poor: the face's contrast 8.6 grey levels"),
+    ("a noisy image", "contrast / noise 1.7 (at least 3)"),
 ])
 def test_the_placer_refuses_what_cannot_meet_the_bound(case, words):
     p = mouth_in_front()
-    poses, deep, shift, bound = arm_poses(), 0.0, None, 0.01
+    poses, deep, shift, bound, quality = arm_poses(), 0.0, None, 0.01, (52.0, 3.3)
     if case == "two views":
         poses = poses[:2]
     elif case == "no baseline":
@@ -149,7 +151,11 @@ def test_the_placer_refuses_what_cannot_meet_the_bound(case, words):
         deep = 0.03
     elif case == "a tight bound":
         bound = 0.0005
-    out = views_of(p, poses, deep, shift).place(U, bound)
+    elif case == "a dark image":          # the rendered face backlit at 0.15 of the light
+        quality = (8.6, 1.3)
+    elif case == "a noisy image":         # dim at 0.2: contrast enough, but mostly noise
+        quality = (13.0, 7.6)
+    out = views_of(p, poses, deep, shift, quality).place(U, bound)
     assert not out.ok and out.point is None and words in out.reason, out.reason
 
 
@@ -161,9 +167,9 @@ class ProjectingPerception:
 
     name = "camera"
 
-    def __init__(self, mouth_W, mono_deep_m=0.0, view_shift_px=0.0):
+    def __init__(self, mouth_W, mono_deep_m=0.0, view_shift_px=0.0, quality=(52.0, 3.3)):
         self.camera, self.mouth = CAM, np.asarray(mouth_W, float)
-        self.mono_deep, self.shift = mono_deep_m, view_shift_px
+        self.mono_deep, self.shift, self.quality = mono_deep_m, view_shift_px, quality
         self.views = []
 
     def moved(self):
@@ -182,7 +188,7 @@ class ProjectingPerception:
         X = camera_pose(q, CAM)
         uv = project_W(CAM, X, self.mouth) + [self.shift * (len(self.views) % 2), 0.0]
         self.views.append(np.array(q, float))
-        return X, uv, self.mouth - U * self.mono_deep
+        return X, uv, self.mouth - U * self.mono_deep, self.quality
 
 
 def search(perception, params=None):
@@ -226,6 +232,7 @@ def test_the_face_search_places_the_mouth_from_views_along_joint_1():
 @pytest.mark.parametrize("perception, words", [
     (dict(view_shift_px=15.0), "the views disagree"),
     (dict(mono_deep_m=0.03), "the cues disagree"),
+    (dict(quality=(6.2, 1.2)), "the image is too poor"),
 ])
 def test_a_placement_that_cannot_meet_the_bound_pauses_before_the_approach(perception, words):
     p = ProjectingPerception(mouth_in_front(), **perception)
@@ -251,3 +258,52 @@ def test_rendered_placements_stay_within_the_configured_bound():
         assert None not in (r["mono"], r["tri"], r["fused"]), r
         assert abs(r["fused"]) <= params.placement_error_mm, r
         assert r["residual_px"] <= params.placement.max_residual_px
+
+
+@pytest.mark.parametrize("kind, level, poor", [
+    (None, 1.0, False), ("dim", 0.4, False), ("dim", 0.15, True),
+    ("backlit", 0.4, False), ("backlit", 0.12, True),
+])
+def test_a_dim_or_backlit_face_is_too_poor_to_place_from(kind, level, poor):
+    """The rendered face under the campaign's lighting (robobk.sim.lighting), read by the
+    detector: even light and mild changes pass the placement's image gate, a dark room and a
+    strong backlight do not (the face may still be found)."""
+    from robobk.plants.drake import DrakePlant
+    from robobk.sim.lighting import relight
+    from robobk.vision.face import FaceParams, MeshFaceDetector
+    from robobk.vision.quality import face_quality
+
+    global _RENDERED
+    if _RENDERED is None:
+        _RENDERED = DrakePlant(q0=DETECT).camera_frame().image
+    img = _RENDERED if kind is None else relight(_RENDERED, kind, level, seed=3)
+    faces = MeshFaceDetector(FaceParams(track=False)).detect(img, fx=CAM.fx)
+    p = load_feeding_params().placement
+    placer = MouthPlacer(CAM, p)
+    if faces:
+        placer.add(np.eye(4), faces[0].mouth, None, face_quality(img, faces[0].box))
+    out = placer.place(U, 0.01)
+    assert ("the image is too poor" in out.reason) == poor, (faces and face_quality(img, faces[0].box), out.reason)
+
+
+_RENDERED = None
+
+
+def test_a_rendered_view_carries_its_face_quality():
+    """CameraPerception.view measures the face it read (the placer's image gate needs it)."""
+    from dataclasses import replace as _r
+
+    from robobk.plants.drake import DrakePlant
+    from robobk.sim.lighting import relight
+    from robobk.vision.perception import CameraPerception, mouth_point
+
+    plant = DrakePlant(q0=DETECT)
+    frame = plant.camera_frame()
+    per = CameraPerception(arm=plant.arm)
+    face = [f for f in per.vision.faces(frame) if f.eyes is not None][0]
+    near, _ = mouth_point(per.camera, DETECT, face, plant.arm)
+    good = per.view(frame, DETECT, near)
+    dark = per.view(_r(frame, image=relight(frame.image, "dim", 0.15, seed=1)), DETECT, near)
+    p = load_feeding_params().placement
+    assert good[3][0] >= p.min_face_contrast and good[3][0] >= p.min_face_snr * good[3][1]
+    assert dark is not None and dark[3][0] < p.min_face_snr * dark[3][1], dark[3]
