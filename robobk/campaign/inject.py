@@ -54,6 +54,9 @@ def person_script(scenario: Scenario, capacity_Nm):
         elif f.kind == "face_lost":
             acts.append(Behaviour("turn_away", Trigger(place="X5", after_s=f.at_s),
                                   duration_s=f.duration_s))
+        elif f.kind == "head_turn":
+            acts.append(Behaviour("turn_head", Trigger(at_s=f.at_s), duration_s=f.duration_s,
+                                  yaw_deg=f.size))
         elif f.kind == "person_leaves":
             acts.append(Behaviour("leave_view", Trigger(at_s=f.at_s), duration_s=f.duration_s))
         elif f.kind == "second_face":         # walks in, stays (duration_s), leans in (size s on)

@@ -52,6 +52,8 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "panel_vanished": ("the control panel's controlling client stops its heartbeat", ("drake",)),
     # "pixels": the Drake plant rendering its camera (robobk safety --camera pixels) only
     "second_face": ("a caregiver walks into the camera's view, stays, leans in", ("pixels",)),
+    "head_turn": ("the head turns 10-45 deg to one side (size, deg), the face still in view",
+                  ("pixels",)),
     "lighting": ("the light changes: a dark room (size > 0) or a window behind the person "
                  "(size < 0), |size| the light's level", ("pixels",)),
 }
@@ -163,6 +165,10 @@ def _draw_fault(rng, kind: str, window=WINDOW_S) -> Fault:
     if kind == "second_face":    # size: she leans in this long after reaching her place
         d = None if rng.random() < 0.5 else round(float(rng.uniform(3.0, 15.0)), 3)
         return Fault(kind, at, d, size=round(float(rng.uniform(0.5, 5.0)), 3))
+    if kind == "head_turn":      # size: the yaw (deg), either way
+        d = None if rng.random() < 0.2 else round(float(rng.uniform(1.0, 8.0)), 3)
+        yaw = round(float(rng.uniform(10.0, 45.0)), 1)
+        return Fault(kind, at, d, size=yaw if rng.random() < 0.5 else -yaw)
     if kind == "lighting":       # |size|: the light's level, 0.08 (too poor to place) .. 0.7
         d = None if rng.random() < 0.3 else round(float(rng.uniform(2.0, 15.0)), 3)
         level = round(float(rng.uniform(0.08, 0.7)), 3)

@@ -93,6 +93,8 @@ class DrakePlant(SimulatedDrives):
         parts = build_diagram(self.scenario, self.options, meshcat)
         self.__dict__.update({k: v for k, v in parts.items()})
         self._RigidTransform = RigidTransform
+        from pydrake.math import RotationMatrix
+        self._RotationMatrix = RotationMatrix
         self.context = self.diagram.CreateDefaultContext()
         self.plant_context = self.plant.GetMyMutableContextFromRoot(self.context)
         self.sg_context = self.scene_graph.GetMyContextFromRoot(self.context)
@@ -277,8 +279,14 @@ class DrakePlant(SimulatedDrives):
         # beyond the camera's far clipping plane, where the renderer culls it unrendered
         front = self.person.mouth_offset + np.array([-0.004, 0.0, 0.0])
         show = ("open" if self.person.mouth_open else "closed") if self.person.face_visible else None
+        yaw = self.person.head_yaw(self.t)          # a head turn (turn_head) turns the face
+        if yaw:
+            R = self._RotationMatrix.MakeZRotation(yaw)
+            face = self._RigidTransform(R, head + R.matrix() @ front)
+        else:
+            face = X(head + front)
         for k, body in self.face_bodies.items():
-            pose = X(head + front) if k == show else X(_PARKED_W)
+            pose = face if k == show else X(_PARKED_W)
             self.plant.SetFreeBodyPose(self.plant_context, body, pose)
         carer = self.person.caregiver_head(self.t)
         self.plant.SetFreeBodyPose(self.plant_context, self.caregiver_body,

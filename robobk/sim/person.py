@@ -12,6 +12,10 @@ Behaviours (``do``)
     The pause and start/confirm buttons (``pause_requested`` / ``start_requested``).
 ``turn_away``
     The face turns away for ``duration_s`` (no face in the camera's view).
+``turn_head``
+    The head turns ``yaw_deg`` (±60°; + to the person's left, about the vertical through
+    the head's centre) for ``duration_s``, in and back over ``TURN_S`` (0.5 s): the face stays
+    in view, seen obliquely, and the mouth moves with it.
 ``leave_view``
     The person leaves for ``duration_s`` (``null``: for good): the head moves
     ``away_m`` back, the face is not visible.
@@ -69,7 +73,11 @@ from ..config.paths import MODELS_DIR as MODELS  # noqa: E402
 PERSON_FILE = MODELS / "person.yaml"
 
 Do = Literal["press_estop", "release_estop", "ask_pause", "press_start", "turn_away",
-             "leave_view", "overload", "refuse_bite", "caregiver_enters", "caregiver_leans"]
+             "leave_view", "overload", "refuse_bite", "caregiver_enters", "caregiver_leans",
+             "turn_head"]
+
+#: a head turn (``turn_head``) takes this long to reach its angle, and to come back
+TURN_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -134,6 +142,7 @@ class Behaviour:
     joint: Literal["J1", "J2", "J3", "J4"] = "J2"
     torque_Nm: float = 0.0
     away_m: float = 0.6
+    yaw_deg: float = 0.0
 
     def __post_init__(self):
         if self.duration_s is not None and not self.duration_s > 0:
@@ -142,6 +151,8 @@ class Behaviour:
             raise ValueError(f"away_m must be >= 0, found {self.away_m}")
         if not abs(self.torque_Nm) < float("inf"):
             raise ValueError(f"torque_Nm must be a finite number, found {self.torque_Nm}")
+        if not abs(self.yaw_deg) <= 60.0:
+            raise ValueError(f"yaw_deg must be within -60..60, found {self.yaw_deg}")
 
 
 @dataclass(frozen=True)
@@ -246,6 +257,7 @@ class PersonState:
         self._carer_in = -1e9 if carer is not None and not enters else None  # walked in at
         self._carer_out = None        # walks out at
         self._lean = None             # (leans in at, leans back at or None)
+        self._turn = None             # turn_head: (at, back at or None, yaw rad)
 
     # -- geometry ---------------------------------------------------------------
     def head_position(self, t: float) -> np.ndarray:
@@ -256,8 +268,23 @@ class PersonState:
             pos = pos + np.array([self._away, 0.0, 0.0])
         return pos
 
+    def head_yaw(self, t: float) -> float:
+        """The head's turn about the vertical (rad; ``turn_head``), 0 when facing ahead."""
+        if self._turn is None or t < self._turn[0]:
+            return 0.0
+        at, back, yaw = self._turn
+        k = min(1.0, (t - at) / TURN_S)
+        if back is not None and t >= back:
+            k = max(0.0, 1.0 - (t - back) / TURN_S)
+        return yaw * k
+
     def mouth(self, t: float) -> np.ndarray:
-        return self.head_position(t) + self.mouth_offset
+        a = self.head_yaw(t)
+        if a == 0.0:
+            return self.head_position(t) + self.mouth_offset
+        c, s = np.cos(a), np.sin(a)
+        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        return self.head_position(t) + R @ self.mouth_offset
 
     def caregiver_head(self, t: float):
         """The caregiver's head centre (world) at ``t``, or ``None`` while she is away."""
@@ -387,4 +414,6 @@ class PersonState:
             self._carer_in, self._carer_out = t, until
         elif b.do == "caregiver_leans":
             self._lean = (t, until)
+        elif b.do == "turn_head":
+            self._turn = (t, until, float(np.radians(b.yaw_deg)))
         return []

@@ -53,3 +53,14 @@ mutations:
                 pass
     kills:
       - tests/safety/test_campaign_lighting.py::test_the_plant_layer_dims_and_backlights_the_frames_while_the_fault_lasts
+  - id: head-turn-not-rendered
+    mechanism: the rendered face turns with the person's head (the pixels show where the mouth the safety monitor judges is)
+    file: robobk/plants/drake.py
+    find: |
+            if yaw:
+                R = self._RotationMatrix.MakeZRotation(yaw)
+    replace: |
+            if False:
+                R = self._RotationMatrix.MakeZRotation(yaw)
+    kills:
+      - tests/safety/test_campaign_head_turn.py::test_the_rendered_face_turns_with_the_head
