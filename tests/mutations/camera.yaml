@@ -58,9 +58,7 @@ mutations:
     file: robobk/plants/drake.py
     find: |
             if yaw:
-                R = self._RotationMatrix.MakeZRotation(yaw)
     replace: |
             if False:
-                R = self._RotationMatrix.MakeZRotation(yaw)
     kills:
       - tests/safety/test_campaign_head_turn.py::test_the_rendered_face_turns_with_the_head
