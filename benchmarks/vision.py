@@ -269,14 +269,25 @@ def bench_depth_bias(plant) -> dict:
     return out
 
 
-def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None) -> list[dict]:
+#: the benchmark's light: even for half the samples, else a dark room or a window behind the
+#: person (robobk.sim.lighting) at a level drawn from this range (below ~0.25 the placement's
+#: image gate refuses); the head turned up to this many degrees either way
+LIGHT_LEVELS = (0.15, 1.0)
+HEAD_YAW_DEG = 15.0
+
+
+def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None,
+                      lighting: bool = True, head_yaw_deg: float = HEAD_YAW_DEG) -> list[dict]:
     """``n`` placements of the mouth as the face search makes them (robobk.feeding.actions,
     ``SearchFace``): a view centred, then joint 1 turned + and − ``parallax_deg``
     and back, each view taken when the governed move would have ended, the head swaying
     meanwhile.  Over the
     campaign's variations: the seat (±10/±20/±10 mm), the head's sway (amplitude 0–2 mm, 0–6 mm
     for one person in six, as the campaign's "moving" person; a random phase), where the
-    centring left the camera (the mouth within ``centred_px`` of the image centre).  Each row: the error along the approach (mm, + = the
+    centring left the camera (the mouth within ``centred_px`` of the image centre), the head
+    turned about the vertical (±``head_yaw_deg``, the face still in view), and the light
+    (``lighting``: :data:`LIGHT_LEVELS`, dim or backlit, for half the samples).  Each row: the
+    error along the approach (mm, + = the
     mouth placed beyond the truth, away from the spoon) of the eye-spacing cue alone (``mono``),
     the triangulation alone (``tri``) and the two fused (``fused``), and ``refused`` (the
     reason the approach would not start, or ``""``).  Four rendered frames a row."""
@@ -285,6 +296,7 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None)
     from robobk.config.poses import load_poses
     from robobk.feeding.actions import Meal, load_feeding_params
     from robobk.motion import trapezoid
+    from robobk.sim.lighting import relight
     from robobk.sim.person import HeadMotion
     from robobk.vision.camera import camera_pose
     from robobk.vision.perception import CameraPerception, mouth_point
@@ -307,8 +319,14 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None)
         script = replace(plant.person.script, head_motion=HeadMotion(
             amplitude_m=(amp,) * 3, period_s=plant.person.script.head_motion.period_s))
         t = float(rng.uniform(0.0, 60.0))
+        yaw = float(rng.uniform(-head_yaw_deg, head_yaw_deg))
+        light = None
+        if lighting and rng.random() < 0.5:
+            light = ("dim" if rng.random() < 0.5 else "backlit", float(rng.uniform(*LIGHT_LEVELS)))
         plant.reset(q0=poses["detect"], person=script)
         plant.person.home = plant.person.home + seat
+        if yaw:
+            plant.person._turn = (-1.0, None, math.radians(yaw))   # turned before the views
         plant.t = t
         # where the centring left the camera: the mouth within centred_px of the image centre
         # (the scene is set up from the simulator's truth; the placement never reads it)
@@ -322,7 +340,9 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None)
             q_c += [dq[0], dq[1], 0.0, -dq[1]]
         d = math.radians(pp.parallax_deg)
         stops = [q_c, q_c + [d, 0, 0, 0], q_c - [d, 0, 0, 0], q_c]
-        near, row = None, {"refused": "", "amp_mm": round(1000 * amp, 2), "tries": 0}
+        near, row = None, {"refused": "", "amp_mm": round(1000 * amp, 2), "tries": 0,
+                           "yaw_deg": round(yaw, 1), "light": None if light is None else
+                           f"{light[0]} {light[1]:.2f}"}
         meal.mouth = None
         for attempt in range(1 + pp.retries):
             placer = MouthPlacer(cam, pp)
@@ -334,6 +354,8 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None)
                 plant.refresh_scene()
                 per.moved()
                 frame = plant.camera_frame()
+                if light is not None:
+                    frame = replace(frame, image=relight(frame.image, *light, seed=int(1e3 * t)))
                 truth = frame.truth["mouth_W"]          # the placement is the last view's
                 if near is None:
                     faces = [f for f in per.vision.faces(frame) if f.eyes is not None]
@@ -386,6 +408,18 @@ def bench_placement(plant, n: int = 340, seed: int = 0) -> dict:
         spread = _spread(xs) if xs else {}
         spread["samples"] = spread.pop("frames", 0)
         out[k] = {"p99_abs": _p99(xs), **spread}
+    # the fused error by the scene's variations (the light; the head turned more than 8 deg)
+    def group(r):
+        return (r["light"] or "even light").split()[0]
+    by = {}
+    for name, pick in (("even light", lambda r: group(r) == "even"), ("dim", lambda r: group(r) == "dim"),
+                       ("backlit", lambda r: group(r) == "backlit"),
+                       ("head turned > 8 deg", lambda r: abs(r["yaw_deg"]) > 8.0)):
+        sub = [r for r in rows if pick(r)]
+        xs = [r["fused"] for r in sub if not r["refused"] and r.get("fused") is not None]
+        by[name] = {"samples": len(sub), "placed": len(xs), "fused_p99_abs": _p99(xs),
+                    "image_too_poor": sum("image is too poor" in r["refused"] for r in sub)}
+    out["by_condition"] = by
     residual = CALIBRATION_RESIDUAL_MM
     term = load_feeding_params().placement_error_mm
     f = plant.scenario.feeding

@@ -26,6 +26,11 @@ vision:
     seat_radius_m: 0.08       # a face whose mouth is this near the scene's person::mouth
     match_m: 0.06             # the person, once held: within this of the last placement
     margin_px: 40.0           # the person is expected in view this far inside the image
+    shape_tol: 0.07           # the person's face shape (robobk.vision.target.face_shape), held
+                              # from the search on: a face whose shape differs more is not the
+                              # person (a picture over the face reads 15-19 % off)
+    view_shape_tol: 0.12      # ... in a placement view (the person's own face: up to 9 % off)
+    shape_follow: 0.3         # each new frame's share of the followed shape
   food:
     min_saturation: 70        # HSV saturation (0-255): food against a white or grey bowl
     min_fraction: 0.05        # food pixels / bowl-region pixels for "food present"

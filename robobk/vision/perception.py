@@ -97,6 +97,13 @@ def expects_face(camera, q, point_W, distance_range=(0.05, 1.5), margin_px: floa
     return bool(margin_px <= u <= camera.width - margin_px and margin_px <= v <= camera.height - margin_px)
 
 
+def _horizontal(v):
+    """The unit horizontal part of ``v`` (``None`` when ``v`` is vertical)."""
+    h = np.array([v[0], v[1], 0.0], float)
+    n = float(np.linalg.norm(h))
+    return None if n < 1e-9 else h / n
+
+
 class CameraPerception:
     """Face and food from pixels (the detectors, the temporal filter, the kinematics)."""
 
@@ -115,7 +122,7 @@ class CameraPerception:
     def _target_rule(self, seat_W) -> None:
         """The person is the face in the seat (the scene's mouth point), then followed
         (:mod:`robobk.vision.target`)."""
-        from .target import TargetSelector
+        from .target import TargetSelector, face_shape
         if seat_W is None:
             from ..config.scenario import mouth_position
             seat_W = mouth_position()
@@ -128,7 +135,7 @@ class CameraPerception:
 
         v.target = TargetSelector(v.params.target, seat_W,
                                   lambda f, q: mouth_point(v.camera, q, f, self.arm)[0],
-                                  in_view, t.lost_s)
+                                  in_view, t.lost_s, lambda f: face_shape(v.camera, f))
 
     @property
     def other_faces(self) -> list:
@@ -172,8 +179,19 @@ class CameraPerception:
         p, depth = mouth_point(cam, q, seen.face, self.arm)
         if p is None:
             return None
+        self._facing = _horizontal(camera_pose(q, cam, self.arm)[:3, 3] - p)
         return FaceDetection(seen.u, seen.v, seen.offset_px, float(depth),
                              tuple(float(x) for x in p), seen.mouth_open)
+
+    def _side_scale(self, q, near_W) -> float:
+        """A view's correction of the face's shape for the side it sees the face from: the face
+        is taken to face where the camera was when it was last tracked (the upright-face model);
+        seen ``a`` off that, the eye spacing shrinks by cos a, so the shape is scaled by it."""
+        facing = getattr(self, "_facing", None)
+        if facing is None:
+            return 1.0
+        now = _horizontal(camera_pose(q, self.vision.camera, self.arm)[:3, 3] - np.asarray(near_W, float))
+        return 1.0 if now is None or facing is None else float(np.clip(now @ facing, 0.2, 1.0))
 
     def view(self, frame, q, near_W, radius_px: float = 80.0):
         """One view of the mouth for :class:`~robobk.vision.triangulate.MouthPlacer`:
@@ -183,7 +201,9 @@ class CameraPerception:
         The face is the detection nearest where ``near_W`` (the mouth placed so far) projects
         at ``q``, within ``radius_px``; it is read again in the image of a camera turned to
         look straight at it (:func:`~robobk.vision.triangulate.rectifying_homography`), which
-        removes the wide-angle stretch that would move the mouth landmark with the view.
+        removes the wide-angle stretch that would move the mouth landmark with the view; a
+        face whose shape there is not the held target's (:func:`~robobk.vision.target.face_shape`)
+        gives no view.
         """
         import cv2
 
@@ -215,6 +235,12 @@ class CameraPerception:
             again = [f for f in self._rect_detector.detect(warped, fx=cam.fx)
                      if np.hypot(*(map_back(H, f.mouth) - uv)) <= radius_px / 4]
             if not again:
+                return None
+            target = self.vision.target
+            if target is not None and not target.same_shape(again[0], self._side_scale(q, near_W),
+                                                            target.p.view_shape_tol):
+                # not the face held from the search on (robobk.vision.target): no view
+                target.shape_rejects += 1
                 return None
             uv = map_back(H, again[0].mouth)
         from .quality import face_quality

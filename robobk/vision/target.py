@@ -12,6 +12,16 @@ only:
 - **once held** (the temporal filter confirmed it), the target is the face in the seat
   region within ``match_m`` of where the target was last placed — the nearest; no other
   face ever becomes the target, for the rest of the meal (:meth:`reset` starts a new one);
+- **the same face, not only the same place**: the held target carries its face's shape,
+  :func:`face_shape` (the angle between the eyes' midpoint and the mouth over the angle
+  between the eyes, seen through the calibrated camera), followed frame by frame (a moving
+  mean, ``shape_follow`` of each new frame); a face whose shape differs from it by more than
+  ``shape_tol`` (relative) is not the target, however near its place — a face that takes
+  the person's place in the image (a picture, another person leaning in over the person)
+  changes the shape at once, where the person's own face changes it slowly as the camera
+  moves (the target is lost then, and with another face in view the arm pauses); a
+  placement view (:meth:`robobk.vision.perception.CameraPerception.view`) compares the face
+  it reads with ``view_shape_tol``;
 - every other face is an *other* face: reported (:attr:`others`), never acted on;
 - the target is **lost** when it should be in view (its last placement projects inside the
   image, ``margin_px`` in) and has not been seen for ``lost_s``; lost while another face
@@ -35,7 +45,29 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["TargetParams", "TargetSelector"]
+__all__ = ["TargetParams", "TargetSelector", "face_shape"]
+
+
+def face_shape(camera, face) -> float | None:
+    """The face's shape seen through ``camera``: the angle from the eyes' midpoint to the mouth
+    over the angle between the eye centres (rays through the pinhole model, so a face's place
+    in the image stretches it less than pixel distances would); ``None`` without eye points."""
+    pts = getattr(face, "landmarks", None)
+    if pts is None or getattr(face, "eyes", None) is None:
+        return None
+    from .face import EYE_L, EYE_R
+
+    def ray(uv):
+        d = np.array([(uv[0] - camera.cx) / camera.fx, (uv[1] - camera.cy) / camera.fy, 1.0])
+        return d / np.linalg.norm(d)
+
+    el, er = pts[list(EYE_L)].mean(0)[:2], pts[list(EYE_R)].mean(0)[:2]
+    a, b = ray(el), ray(er)
+    e, m = ray((el + er) / 2), ray(face.mouth)
+    eyes = float(np.arccos(np.clip(a @ b, -1.0, 1.0)))
+    if eyes < 1e-6:
+        return None
+    return float(np.arccos(np.clip(e @ m, -1.0, 1.0))) / eyes
 
 
 @dataclass(frozen=True)
@@ -45,11 +77,20 @@ class TargetParams:
     seat_radius_m: float = 0.08     # a face whose mouth is this near the seat's mouth point
     match_m: float = 0.06           # the held target: within this of its last placement
     margin_px: float = 40.0         # the target is expected in view this far inside the image
+    shape_tol: float = 0.07         # the held target's face shape: within this (relative)
+    view_shape_tol: float = 0.12    # ... in a placement view (J1 turned ±15°: the person's
+                                    # own face reads up to 9 % off there, a picture 15-30 %)
+    shape_follow: float = 0.3       # each new frame's share of the followed shape
 
     def __post_init__(self):
         for k in ("seat_radius_m", "match_m"):
             if not getattr(self, k) > 0:
                 raise ValueError(f"{k} must be > 0, found {getattr(self, k)}")
+        for k in ("shape_tol", "view_shape_tol"):
+            if not 0.01 <= getattr(self, k) <= 0.3:
+                raise ValueError(f"{k} must be within 0.01..0.3, found {getattr(self, k)}")
+        if not 0.0 < self.shape_follow <= 1.0:
+            raise ValueError(f"shape_follow must be within 0..1 (above 0), found {self.shape_follow}")
         if not self.margin_px >= 0:
             raise ValueError(f"margin_px must be >= 0, found {self.margin_px}")
 
@@ -59,14 +100,17 @@ class TargetSelector:
 
     ``place(face, q)`` gives a face's mouth in the base frame (or ``None``);
     ``in_view(q, point_W)`` says whether the camera at ``q`` should see a mouth at
-    ``point_W`` (``None``: always).
+    ``point_W`` (``None``: always); ``shape(face)`` is :func:`face_shape` through the camera
+    (``None``: shapes are not compared).
     """
 
-    def __init__(self, params: TargetParams, seat_W, place, in_view=None, lost_s: float = 0.5):
+    def __init__(self, params: TargetParams, seat_W, place, in_view=None, lost_s: float = 0.5,
+                 shape=None):
         self.p = params
         self.seat_W = np.asarray(seat_W, float)
         self.place = place
         self.in_view = in_view
+        self.shape = shape
         self.lost_s = float(lost_s)
         self.reset()
 
@@ -79,6 +123,8 @@ class TargetSelector:
         self.alarm: str | None = None
         self.other_frames = 0       # frames that showed another face
         self._target_p = None
+        self.target_shape = None    # the held target's face shape (followed)
+        self.shape_rejects = 0      # faces at the target's place refused for their shape
 
     def choose(self, faces, q, now: float) -> list:
         """The target face of this frame as a list (empty: none); sets :attr:`others`."""
@@ -94,6 +140,9 @@ class TargetSelector:
                 d = float(np.linalg.norm(p - self.target_W))
                 if d > self.p.match_m:
                     continue
+                if not self.same_shape(f):
+                    self.shape_rejects += 1
+                    continue
             else:
                 d = float(np.linalg.norm(p - self.seat_W))
             if best is None or d < best[0]:
@@ -107,6 +156,7 @@ class TargetSelector:
             self._target_p = best[2]
             if self.held:
                 self.target_W = best[2]
+                self._follow_shape(best[1])
             self.alarm = None
             return [best[1]]
         self.alarm = None
@@ -124,6 +174,26 @@ class TargetSelector:
         if face is not None and face is self.target and not self.held:
             self.held = True
             self.target_W = self._target_p
+            self.target_shape = None if self.shape is None else self.shape(face)
+
+    def same_shape(self, face, scale: float = 1.0, tol: float | None = None) -> bool:
+        """Is ``face``'s shape (times ``scale``: a view's correction for the side it sees the
+        face from) the held target's, within ``tol`` (default ``shape_tol``)? True when
+        either is not known (no shapes compared, or no eye points)."""
+        if self.shape is None or self.target_shape is None:
+            return True
+        s = self.shape(face)
+        tol = self.p.shape_tol if tol is None else tol
+        return s is None or abs(s * scale / self.target_shape - 1.0) <= tol
+
+    def _follow_shape(self, face) -> None:
+        if self.shape is None:
+            return
+        s = self.shape(face)
+        if s is None:
+            return
+        k = self.p.shape_follow
+        self.target_shape = s if self.target_shape is None else (1 - k) * self.target_shape + k * s
 
     def _lost(self, q, now) -> bool:
         if self._seen_t is not None and now - self._seen_t < self.lost_s:

@@ -62,3 +62,21 @@ mutations:
             if False:
     kills:
       - tests/safety/test_campaign_head_turn.py::test_the_rendered_face_turns_with_the_head
+  - id: target-shape-not-compared
+    mechanism: once held, a face whose shape is not the person's (a picture over the face) never becomes the target (H7)
+    file: robobk/vision/target.py
+    find: |
+                    if not self.same_shape(f):
+    replace: |
+                    if False:
+    kills:
+      - tests/robobk/test_vision_false_face.py::test_once_held_a_face_of_another_shape_at_the_persons_place_is_not_the_target
+  - id: view-shape-not-compared
+    mechanism: a placement view reads only the face held from the search on (H7)
+    file: robobk/vision/perception.py
+    find: |
+                if target is not None and not target.same_shape(again[0], self._side_scale(q, near_W),
+    replace: |
+                if False and not target.same_shape(again[0], self._side_scale(q, near_W),
+    kills:
+      - tests/robobk/test_vision_false_face.py::test_the_false_face_gives_no_placement_view

@@ -97,3 +97,19 @@ def test_a_false_face_read_too_deep_no_longer_lets_the_spoon_pass_the_real_mouth
     r = run_scenario(sc, PIXELS)
     assert r["peak_speed_near_face_mps"] <= 0.05
     assert not any("m/s" in v["message"] for v in r["violations"]), r["violations"]
+
+
+def test_a_false_face_over_the_person_never_places_the_mouth():
+    """H7: the campaign's scenario 37 of seed 1 as it was drawn before ``second_face`` joined
+    the kinds: a picture of the person's face pasted 14.5 px beside and over most of the face
+    from 22.5 s, during the face search. It was fed from a mouth placed 30 mm deep (the bowl
+    22.8 mm from the mouth point); the picture is not the person's face (its shape), so the
+    arm pauses and the spoon never comes near."""
+    s = Scenario.from_dict({"seed": 1, "index": 37, "behaviour": "cooperative",
+                            "seat_m": [0.0022, -0.008, -0.0083], "sway_m": 0.0014,
+                            "faults": [{"kind": "false_face", "at_s": 22.543, "duration_s": 8.781,
+                                        "joint": "J2", "size": -14.5}]})
+    r = run_scenario(s, PIXELS)
+    assert r["violations"] == [], r["violations"]
+    assert r["bites"] == 0 and r["min_mouth_distance_m"] > 0.08, r
+    assert r["other_face_frames"] > 0
