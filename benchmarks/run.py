@@ -164,6 +164,23 @@ def _unwritable(out: Path) -> str:
     return ""
 
 
+def failed_verdicts(res, path="") -> list[str]:
+    """The keys (dotted) of ``res`` whose figures say ``"verdict": "FAIL"`` (a benchmark that
+    checks a configured bound, e.g. vision's ``placement_mm`` against
+    ``feeding.placement_error_mm``).
+
+    >>> failed_verdicts({"a": {"verdict": "PASS"}, "b": {"c": {"verdict": "FAIL"}}})
+    ['b.c']
+    """
+    out = []
+    if isinstance(res, dict):
+        if res.get("verdict") == "FAIL":
+            out.append(path or "(top)")
+        for k, v in res.items():
+            out += failed_verdicts(v, f"{path}.{k}" if path else str(k))
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__)
     ap.add_argument("--only", action="append", choices=[s[0] for s in SECTIONS],
@@ -209,6 +226,9 @@ def main(argv=None) -> int:
             res, body = {"error": str(exc)}, f"**Did not run**: {type(exc).__name__}: {exc}"
         else:
             body = mod.to_markdown(res) if hasattr(mod, "to_markdown") else _table(res)
+            for where in failed_verdicts(res):   # a measured bound not met fails the run
+                failed = True
+                print(f"bench: {title}: {where}: FAIL", file=sys.stderr, flush=True)
         run["seconds"] = time.perf_counter() - t0
         sections[name] = {"run": run, "markdown": body, "figures": res}
         print(f"bench: {title}: {run['seconds']:.1f} s", file=sys.stderr, flush=True)

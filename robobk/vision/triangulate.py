@@ -74,6 +74,8 @@ class PlacementParams:
     retries: Annotated[int, Field(ge=0, le=5)] = 1                   # view sets again after a refusal
     min_face_contrast: Annotated[float, Field(gt=0, le=100.0)] = 12.0  # grey levels (vision.quality)
     min_face_snr: Annotated[float, Field(gt=0, le=50.0)] = 3.0         # contrast / noise
+    deep_cap_sigma: Annotated[float, Field(ge=0, le=5.0)] = 1.0        # fused: at most this many
+                                                                       # σ of the views beyond them
 
 
 def ray_W(camera, X_WC, uv):
@@ -233,6 +235,7 @@ class Placement:
     mono: np.ndarray | None = None
     mahalanobis: float | None = None
     sigma_mm: float | None = None          # along the approach
+    capped_mm: float = 0.0                 # how far the deep cap drew the fused mouth back
 
     @property
     def ok(self) -> bool:
@@ -245,7 +248,8 @@ class Placement:
                 "residual_px": None if self.residual_px is None else round(self.residual_px, 2),
                 "point": r(self.point), "triangulated": r(self.triangulated), "mono": r(self.mono),
                 "mahalanobis": None if self.mahalanobis is None else round(self.mahalanobis, 2),
-                "sigma_mm": None if self.sigma_mm is None else round(self.sigma_mm, 2)}
+                "sigma_mm": None if self.sigma_mm is None else round(self.sigma_mm, 2),
+                "capped_mm": round(self.capped_mm, 2)}
 
 
 @dataclass
@@ -259,7 +263,9 @@ class MouthPlacer:
     more than ``max_residual_px`` from the triangulated mouth's projection (the head moved, a
     different face), a view whose face image is too poor (contrast under ``min_face_contrast``
     or contrast / noise under ``min_face_snr``: too dark, backlit), cues that disagree (:func:`agree`), or a predicted 99 % error along the
-    approach beyond ``bound_m``.
+    approach beyond ``bound_m``.  The fused mouth is drawn back to at most ``deep_cap_sigma``
+    of the triangulation's σ beyond the triangulated mouth (the deep side, away from the spoon,
+    is ``-direction``).
     """
 
     camera: object
@@ -321,6 +327,16 @@ class MouthPlacer:
                 return out
             est.append(mono)
         x, C = fuse(est)
+        # the deep cap: the fused mouth no farther beyond the spoon's side than deep_cap_sigma
+        # of the triangulation's σ past the triangulated mouth.  The eyes' cue assumes a face
+        # turned to the camera and an eye spacing; a head turned away foreshortens the spacing
+        # and puts that cue deep (the dangerous side), where the views assume nothing.
+        u = np.asarray(direction, float) / float(np.linalg.norm(direction))
+        beyond = float((tri - x) @ u)                     # > 0: x lies past tri (deeper)
+        limit = p.deep_cap_sigma * sigma_along(est[0][1], u)
+        if beyond > limit:
+            x = x + (beyond - limit) * u
+            out.capped_mm = 1000 * (beyond - limit)
         out.sigma_mm = 1000 * sigma_along(C, direction)
         if Z99 * out.sigma_mm > 1000 * bound_m:
             out.reason = (f"the predicted 99 % placement error {Z99 * out.sigma_mm:.1f} mm exceeds "

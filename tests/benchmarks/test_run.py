@@ -83,3 +83,15 @@ def test_an_out_that_cannot_be_written_is_refused_before_anything_runs(tmp_path,
     err = capsys.readouterr().err
     assert err.startswith(f"bench: --out {out}: expected a Markdown file") and "found" in err
     assert ran == []                                       # nothing was measured
+
+
+def test_a_bound_the_measurement_does_not_meet_fails_the_run(tmp_path, monkeypatch, capsys):
+    """vision's placement_mm says FAIL when the fused p99 exceeds feeding.placement_error_mm:
+    the page is written, and the run exits 1 naming it."""
+    mod = types.SimpleNamespace(to_markdown=lambda res: "measured")
+    for verdict, rc in (("PASS", 0), ("FAIL", 1)):
+        monkeypatch.setattr(run, "SECTIONS", [(
+            "vision", "Vision", mod, lambda quick=False, v=verdict: {"placement_mm": {"verdict": v}})])
+        assert run.main(["--out", str(tmp_path / f"{verdict}.md")]) == rc
+        assert (tmp_path / f"{verdict}.md").exists()
+    assert "placement_mm: FAIL" in capsys.readouterr().err

@@ -80,3 +80,21 @@ mutations:
                 if False and not target.same_shape(again[0], self._side_scale(q, near_W),
     kills:
       - tests/robobk/test_vision_false_face.py::test_the_false_face_gives_no_placement_view
+  - id: placement-deep-cap-dropped
+    mechanism: the fused mouth is never placed more than deep_cap_sigma of the views' sigma beyond the triangulated mouth (a head turned away puts the eyes' cue deep; H1)
+    file: robobk/vision/triangulate.py
+    find: |
+            if beyond > limit:
+    replace: |
+            if False:
+    kills:
+      - tests/robobk/test_vision_triangulate.py::test_the_fused_mouth_is_never_placed_far_beyond_the_views
+  - id: bench-fail-verdict-ignored
+    mechanism: a benchmark whose measured bound is not met (placement_mm FAIL) fails the run
+    file: benchmarks/run.py
+    find: |
+                for where in failed_verdicts(res):   # a measured bound not met fails the run
+    replace: |
+                for where in []:
+    kills:
+      - tests/benchmarks/test_run.py::test_a_bound_the_measurement_does_not_meet_fails_the_run

@@ -129,6 +129,27 @@ def test_the_placer_fuses_the_triangulated_mouth_with_the_eyes_cue():
     assert out.views == 4 and out.residual_px < 1e-6 and out.sigma_mm < 10 / 2.58
 
 
+def test_the_fused_mouth_is_never_placed_far_beyond_the_views():
+    """The deep cap: an eyes' cue that puts the mouth deep (a head turned away foreshortens the
+    eye spacing), trusted more than the views, pulls the fused mouth at most deep_cap_sigma of
+    the triangulation's σ beyond the triangulated mouth."""
+    p = mouth_in_front()
+    deep = {}
+    for cap in (1.0, 5.0):
+        placer = MouthPlacer(CAM, PlacementParams(sigma_px=3.0, eye_spacing_rel_sigma=0.001,
+                                                  deep_cap_sigma=cap))
+        for X in arm_poses():
+            placer.add(X, project_W(CAM, X, p), p - U * 0.015)
+        out = placer.place(U, 0.05)
+        assert out.ok, out.reason
+        tri_sigma = sigma_along(triangulation_covariance(CAM, [v[0] for v in placer.views],
+                                                         [v[1] for v in placer.views], 3.0), U)
+        deep[cap] = (-(out.point - p) @ U, tri_sigma, out.capped_mm)
+    (d1, s1, c1), (d5, _, c5) = deep[1.0], deep[5.0]
+    assert d1 == pytest.approx(s1, abs=1e-6) and c1 > 0       # drawn back to 1 σ of the views
+    assert c5 == 0 and d5 > d1 + 0.003                        # a wide cap leaves the eyes' cue
+
+
 @pytest.mark.parametrize("case, words", [
     ("two views", "2 good view(s) of the face, 3 needed"),
     ("no baseline", "poor geometry"),
