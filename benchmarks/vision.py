@@ -391,7 +391,9 @@ def _p99(xs):
 def bench_placement(plant, n: int = 340, seed: int = 0) -> dict:
     """The placed mouth's error along the approach, each estimator alone and fused
     (:func:`placement_samples`, four frames a sample), against ``feeding.placement_error_mm``:
-    ``verdict`` is FAIL when the fused p99 plus the calibration's residual exceeds it."""
+    ``verdict`` is FAIL when the fused p99 on the deep side (``p99_deep``: the mouth placed
+    beyond the truth, what the stand-off's sum pays for) plus the calibration's residual
+    exceeds it; ``p99_abs`` is either way."""
     from robobk.config.urdf import spoon_bowl_reach
     from robobk.feeding.actions import load_feeding_params
     from robobk.safety import load_safety_limits
@@ -407,7 +409,8 @@ def bench_placement(plant, n: int = 340, seed: int = 0) -> dict:
         xs = [r[k] for r in (placed if k == "fused" else rows) if r.get(k) is not None]
         spread = _spread(xs) if xs else {}
         spread["samples"] = spread.pop("frames", 0)
-        out[k] = {"p99_abs": _p99(xs), **spread}
+        out[k] = {"p99_abs": _p99(xs), "p99_deep": _p99([max(x, 0.0) for x in xs]) if xs else None,
+                  **spread}
     # the fused error by the scene's variations (the light; the head turned more than 8 deg)
     def group(r):
         return (r["light"] or "even light").split()[0]
@@ -418,6 +421,7 @@ def bench_placement(plant, n: int = 340, seed: int = 0) -> dict:
         sub = [r for r in rows if pick(r)]
         xs = [r["fused"] for r in sub if not r["refused"] and r.get("fused") is not None]
         by[name] = {"samples": len(sub), "placed": len(xs), "fused_p99_abs": _p99(xs),
+                    "fused_p99_deep": _p99([max(x, 0.0) for x in xs]),
                     "image_too_poor": sum("image is too poor" in r["refused"] for r in sub)}
     out["by_condition"] = by
     residual = CALIBRATION_RESIDUAL_MM
@@ -425,7 +429,12 @@ def bench_placement(plant, n: int = 340, seed: int = 0) -> dict:
     f = plant.scenario.feeding
     margin = (f.stand_off_mm - 1000 * load_safety_limits().keepout_m
               - 1000 * spoon_bowl_reach(plant.scenario) - f.head_motion_mm)
-    p99 = out["fused"]["p99_abs"]
+    # the term pays for the deep side (the mouth placed beyond the truth: the spoon goes on
+    # towards the person); a short placement stops the spoon early (a bite the person must
+    # lean further for), counted apart: beyond the person's lean (bite_reach_m − stand-off)
+    p99 = out["fused"]["p99_deep"]
+    lean_mm = 1000 * plant.person.script.bite_reach_m - f.stand_off_mm
+    out["fused"]["short_beyond_lean"] = sum(1 for r in placed if r["fused"] < -lean_mm)
     out.update({"calibration_residual_mm": residual, "placement_error_mm": term,
                 "margin_before_term_mm": round(margin, 1),
                 "margin_left_at_worst_mm": None if p99 is None else

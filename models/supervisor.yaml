@@ -86,8 +86,9 @@ feeding:
     min_face_contrast: 12.0    # a view whose face's grey levels spread less (blurred, std) ...
     min_face_snr: 3.0          # ... or whose contrast / noise is under this: refused, too dark or
                                # backlit (robobk/vision/quality.py; even light reads 52 and 16)
-    deep_cap_sigma: 1.0        # the fused mouth at most this many of the views' sigma beyond the
-                               # triangulated mouth (the eyes' cue errs deep for a head turned away)
+    deep_cap_sigma: 0.0        # the fused mouth at most this many of the views' sigma beyond the
+                               # triangulated mouth (the eyes' cue errs deep for a head turned
+                               # away; 1.0 left p99 11.3 mm deep, 0: 7.4 mm; make bench)
 
 # Runtime safety properties P10-P13 (shared/spec/feeding-net.md), checked by the plant at every
 # simulation step (read by robobk.safety.load_safety_limits); a breach fails the run.

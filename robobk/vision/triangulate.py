@@ -74,7 +74,7 @@ class PlacementParams:
     retries: Annotated[int, Field(ge=0, le=5)] = 1                   # view sets again after a refusal
     min_face_contrast: Annotated[float, Field(gt=0, le=100.0)] = 12.0  # grey levels (vision.quality)
     min_face_snr: Annotated[float, Field(gt=0, le=50.0)] = 3.0         # contrast / noise
-    deep_cap_sigma: Annotated[float, Field(ge=0, le=5.0)] = 1.0        # fused: at most this many
+    deep_cap_sigma: Annotated[float, Field(ge=0, le=5.0)] = 0.0        # fused: at most this many
                                                                        # σ of the views beyond them
 
 

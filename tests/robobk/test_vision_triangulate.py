@@ -122,10 +122,11 @@ def views_of(p, poses, mono_deep_m=0.0, shift=None, quality=(52.0, 3.3)):
 
 def test_the_placer_fuses_the_triangulated_mouth_with_the_eyes_cue():
     p = mouth_in_front()
-    out = views_of(p, arm_poses(), mono_deep_m=0.004).place(U, 0.01)
+    # the eyes' cue 4 mm short (the deep side is the cap's: test below)
+    out = views_of(p, arm_poses(), mono_deep_m=-0.004).place(U, 0.01)
     assert out.ok, out.reason
     assert np.allclose(out.triangulated, p, atol=1e-9)
-    assert 0.0 < -(out.point - p) @ U < 0.004        # between the two, nearer the triangulation
+    assert -0.004 < -(out.point - p) @ U < 0.0       # between the two, nearer the triangulation
     assert out.views == 4 and out.residual_px < 1e-6 and out.sigma_mm < 10 / 2.58
 
 
@@ -267,17 +268,21 @@ def test_a_placement_that_cannot_meet_the_bound_pauses_before_the_approach(perce
 def test_rendered_placements_stay_within_the_configured_bound():
     # the vision benchmark's measurement (benchmarks/vision.py, 340 samples there) at a small
     # size: the face search's four views rendered by the Drake camera over the campaign's seat
-    # range and sway, read by the detectors
+    # range, sway, head turns and light, read by the detectors
     from benchmarks.vision import placement_samples
     from robobk.plants.drake import DrakePlant
 
     params = load_feeding_params()
-    rows = placement_samples(DrakePlant(q0=DETECT), 8, seed=5)
+    plant = DrakePlant(q0=DETECT)
+    lean_mm = 1000 * plant.person.script.bite_reach_m - plant.scenario.feeding.stand_off_mm
+    rows = placement_samples(plant, 8, seed=5)
     placed = [r for r in rows if not r["refused"]]
     assert len(placed) >= 6, rows
     for r in placed:
         assert None not in (r["mono"], r["tri"], r["fused"]), r
-        assert abs(r["fused"]) <= params.placement_error_mm, r
+        # the term pays for the deep side; a short placement may not leave the person's lean
+        assert r["fused"] <= params.placement_error_mm, r
+        assert r["fused"] >= -lean_mm, r
         assert r["residual_px"] <= params.placement.max_residual_px
 
 
