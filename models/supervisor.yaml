@@ -67,11 +67,12 @@ feeding:
                                          # clear of the face (the direct joint path passes 6 cm from it)
   approach_lost_checks: 3      # approach: this many checks (ibvs_period_s apart) without the face,
                                # where the camera should see it, stop the arm and pause (u10)
-  placement_error_mm: 10.0     # the placed mouth's error bound along the approach: the measured
-                               # p99 of the fused placement (make bench, vision: placement_mm, 7.75
-                               # at 100 samples) plus the calibration's residual (0 for the simulated
-                               # camera); the pre-run check adds it to keep-out + bowl reach + head
-                               # motion (docs/vision.md)
+  placement_error_mm: 10.0     # the placed mouth's error bound along the approach, deep side (the
+                               # mouth beyond the truth): the measured p99 of the fused placement
+                               # (make bench, vision: placement_mm; 7.4 mm over 1200 frames with
+                               # head turns and light) plus the calibration's residual (0 for the
+                               # simulated camera); the pre-run check adds it to keep-out + bowl
+                               # reach + head motion (docs/vision.md)
   placement:                   # the mouth placed from views along the arm's own motion
     parallax_deg: 15.0         # after centring, J1 turns + and - this and back: views 47-51 mm apart
     sigma_px: 2.5              # a view's mouth-pixel noise (px), the head's sway included (measured)
