@@ -67,11 +67,12 @@ feeding:
                                          # clear of the face (the direct joint path passes 6 cm from it)
   approach_lost_checks: 3      # approach: this many checks (ibvs_period_s apart) without the face,
                                # where the camera should see it, stop the arm and pause (u10)
-  placement_error_mm: 10.0     # the placed mouth's error bound along the approach: the measured
-                               # p99 of the fused placement (make bench, vision: placement_mm, 7.75
-                               # at 100 samples) plus the calibration's residual (0 for the simulated
-                               # camera); the pre-run check adds it to keep-out + bowl reach + head
-                               # motion (docs/vision.md)
+  placement_error_mm: 10.0     # the placed mouth's error bound along the approach, deep side (the
+                               # mouth beyond the truth): the measured p99 of the fused placement
+                               # (make bench, vision: placement_mm; 7.4 mm over 1200 frames with
+                               # head turns and light) plus the calibration's residual (0 for the
+                               # simulated camera); the pre-run check adds it to keep-out + bowl
+                               # reach + head motion (docs/vision.md)
   placement:                   # the mouth placed from views along the arm's own motion
     parallax_deg: 15.0         # after centring, J1 turns + and - this and back: views 47-51 mm apart
     sigma_px: 2.5              # a view's mouth-pixel noise (px), the head's sway included (measured)
@@ -83,6 +84,12 @@ feeding:
     max_residual_px: 8.0       # a view this far from the triangulated mouth: refused
     gate_sigma: 3.0            # triangulated and eye-spacing mouths this many sigma apart: refused
     retries: 1                 # a refused set is viewed again this many times before the pause
+    min_face_contrast: 12.0    # a view whose face's grey levels spread less (blurred, std) ...
+    min_face_snr: 3.0          # ... or whose contrast / noise is under this: refused, too dark or
+                               # backlit (robobk/vision/quality.py; even light reads 52 and 16)
+    deep_cap_sigma: 0.0        # the fused mouth at most this many of the views' sigma beyond the
+                               # triangulated mouth (the eyes' cue errs deep for a head turned
+                               # away; 1.0 left p99 11.3 mm deep, 0: 7.4 mm; make bench)
   load:                        # the spoon's load cell decides (robobk.feeding.load)
     portion_min_g: 5.0         # u3: the scoop weighs at least this (a portion is ~10 g); less:
                                # scoop again (scoop_retries), then pause and ask (u10)

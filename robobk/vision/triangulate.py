@@ -72,6 +72,10 @@ class PlacementParams:
     max_residual_px: Annotated[float, Field(gt=0, le=50.0)] = 8.0
     gate_sigma: Annotated[float, Field(gt=0, le=10.0)] = 3.0
     retries: Annotated[int, Field(ge=0, le=5)] = 1                   # view sets again after a refusal
+    min_face_contrast: Annotated[float, Field(gt=0, le=100.0)] = 12.0  # grey levels (vision.quality)
+    min_face_snr: Annotated[float, Field(gt=0, le=50.0)] = 3.0         # contrast / noise
+    deep_cap_sigma: Annotated[float, Field(ge=0, le=5.0)] = 0.0        # fused: at most this many
+                                                                       # σ of the views beyond them
 
 
 def ray_W(camera, X_WC, uv):
@@ -231,6 +235,7 @@ class Placement:
     mono: np.ndarray | None = None
     mahalanobis: float | None = None
     sigma_mm: float | None = None          # along the approach
+    capped_mm: float = 0.0                 # how far the deep cap drew the fused mouth back
 
     @property
     def ok(self) -> bool:
@@ -243,7 +248,8 @@ class Placement:
                 "residual_px": None if self.residual_px is None else round(self.residual_px, 2),
                 "point": r(self.point), "triangulated": r(self.triangulated), "mono": r(self.mono),
                 "mahalanobis": None if self.mahalanobis is None else round(self.mahalanobis, 2),
-                "sigma_mm": None if self.sigma_mm is None else round(self.sigma_mm, 2)}
+                "sigma_mm": None if self.sigma_mm is None else round(self.sigma_mm, 2),
+                "capped_mm": round(self.capped_mm, 2)}
 
 
 @dataclass
@@ -255,17 +261,23 @@ class MouthPlacer:
     :meth:`place` refuses (``Placement.ok`` false, with the reason) a set with fewer than
     ``min_views`` views, a baseline or a ray angle below the minimum, a view whose pixel lies
     more than ``max_residual_px`` from the triangulated mouth's projection (the head moved, a
-    different face), cues that disagree (:func:`agree`), or a predicted 99 % error along the
-    approach beyond ``bound_m``.
+    different face), a view whose face image is too poor (contrast under ``min_face_contrast``
+    or contrast / noise under ``min_face_snr``: too dark, backlit), cues that disagree (:func:`agree`), or a predicted 99 % error along the
+    approach beyond ``bound_m``.  The fused mouth is drawn back to at most ``deep_cap_sigma``
+    of the triangulation's σ beyond the triangulated mouth (the deep side, away from the spoon,
+    is ``-direction``).
     """
 
     camera: object
     params: PlacementParams = field(default_factory=PlacementParams)
     views: list = field(default_factory=list)     # (X_WC, mouth uv, (mono point, cov) or None)
+    quality: list = field(default_factory=list)   # each view's face (contrast, noise) or None
 
-    def add(self, X_WC, mouth_uv, mono_W=None) -> None:
+    def add(self, X_WC, mouth_uv, mono_W=None, quality=None) -> None:
         """One view: the camera pose, the mouth's pixel, the mouth placed from this view's eye
-        spacing alone (``None``: not placed)."""
+        spacing alone (``None``: not placed), the face's image quality
+        (:func:`robobk.vision.quality.face_quality`; ``None``: not measured)."""
+        self.quality.append(None if quality is None else tuple(float(x) for x in quality))
         X_WC = np.asarray(X_WC, float)
         mono = None
         if mono_W is not None:
@@ -276,6 +288,13 @@ class MouthPlacer:
     def place(self, direction, bound_m: float) -> Placement:
         p, cam = self.params, self.camera
         n = len(self.views)
+        for q in self.quality:
+            if q is not None and (q[0] < p.min_face_contrast
+                                  or q[0] < p.min_face_snr * max(q[1], 1e-9)):
+                return Placement(None, None, (
+                    f"the image is too poor: the face's contrast {q[0]:.1f} grey levels (at "
+                    f"least {p.min_face_contrast:g}), contrast / noise {q[0] / max(q[1], 1e-9):.1f}"
+                    f" (at least {p.min_face_snr:g}): too dark, or a light behind the person"), n)
         if n < p.min_views:
             return Placement(None, None, f"{n} good view(s) of the face, {p.min_views} needed", n)
         poses = [v[0] for v in self.views]
@@ -308,6 +327,16 @@ class MouthPlacer:
                 return out
             est.append(mono)
         x, C = fuse(est)
+        # the deep cap: the fused mouth no farther beyond the spoon's side than deep_cap_sigma
+        # of the triangulation's σ past the triangulated mouth.  The eyes' cue assumes a face
+        # turned to the camera and an eye spacing; a head turned away foreshortens the spacing
+        # and puts that cue deep (the dangerous side), where the views assume nothing.
+        u = np.asarray(direction, float) / float(np.linalg.norm(direction))
+        beyond = float((tri - x) @ u)                     # > 0: x lies past tri (deeper)
+        limit = p.deep_cap_sigma * sigma_along(est[0][1], u)
+        if beyond > limit:
+            x = x + (beyond - limit) * u
+            out.capped_mm = 1000 * (beyond - limit)
         out.sigma_mm = 1000 * sigma_along(C, direction)
         if Z99 * out.sigma_mm > 1000 * bound_m:
             out.reason = (f"the predicted 99 % placement error {Z99 * out.sigma_mm:.1f} mm exceeds "
