@@ -7,6 +7,7 @@ import shutil
 import pytest
 
 from robobk.cli import main
+from tests.measured import measured_hardware_file
 from robobk.config.paths import MODELS_DIR
 
 
@@ -143,7 +144,8 @@ def test_run_binds_the_supervisor_before_the_port_is_opened(tmp_path, capsys, mo
         return table
 
     monkeypatch.setattr(feeding, "feeding_actions", without_the_approach)
-    code = main(["run", "--port", "recorder://arm", "--bites", "1", "--no-twin"])
+    code = main(["run", "--port", "recorder://arm", "--bites", "1", "--no-twin",
+                 "--hardware", measured_hardware_file(tmp_path)])
     err = capsys.readouterr().err
     assert code == 2 and "binds to action 'approach_mouth'" in err, err
     assert rec.OPENED == [] and bytes(rec.WRITTEN) == b""
