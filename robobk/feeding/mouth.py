@@ -7,8 +7,10 @@ over mouth width, measured by vision's face mesh on the camera's pixels) has sta
 vision's open threshold (``face.mouth_open_ratio`` of ``models/vision.yaml``) for
 ``hold_s``; X4's timeout is raised to ``wait_s`` meanwhile.  At the stand-off (X6) the
 bite counts as taken when the mouth closes on the spoon: seen open there and then at or
-below ``closed_ratio`` for ``closed_hold_s``, or reported by the plant (``bite_taken``),
-or when the person says so (the panel's Next bite).  The thresholds and times are data:
+below ``closed_ratio`` for ``closed_hold_s``, or when the spoon's load cell says so (the
+load falls at the mouth: :class:`robobk.feeding.load.HoldForBite`; without a cell, the
+plant's ``bite_taken``, a button on the arm), or when the person says so (the panel's Next
+bite).  The thresholds and times are data:
 ``models/panel.yaml``, key ``mouth_open`` (:class:`MouthOpen`).
 
 The ratio comes from :func:`mouth_open_ratio`: vision's face mesh on the frame's pixels
@@ -180,17 +182,30 @@ class MouthGate(Action):
         ctx.emit(self.held_signal, **data)
 
 
-class _HoldStill(Action):
-    """The stand-off hold without the plant's ``bite_taken`` counting (the gate counts)."""
+class _Counted(_Ctx):
+    """The hold's own ``u6`` (it counted the bite: the load fell at the mouth, the spoon came
+    empty, or a button without a cell) passes at once and disarms the gate."""
+
+    def emit(self, signal, **data):
+        if signal == self._gate.held_signal:
+            self._gate.ready = None
+        self._ctx.emit(signal, **data)
 
 
 class _BiteGate(MouthGate):
-    def __init__(self, meal, cfg):
-        super().__init__(_HoldStill(), meal, cfg, "u6", "closed")
+    """The stand-off hold of the open-mouth meal: the bite counts when the camera sees the
+    mouth close on the spoon, or when the load cell's hold says so
+    (:class:`robobk.feeding.load.HoldForBite`); the simulated person's ``bite_taken`` never
+    decides where a cell is fitted."""
 
-    def on_plant_event(self, ctx, ev):
-        if ev.name == "bite_taken" and self.ready is not None:
-            self._fire(ctx, {"by": "plant", "mouth": "closed"}, count=True)
+    def __init__(self, meal, cfg):
+        from .load import HoldForBite
+
+        super().__init__(HoldForBite(meal), meal, cfg, "u6", "closed")
+
+    def start(self, ctx):
+        self._wrapped = _Counted(ctx, self)
+        self.inner.start(self._wrapped)
 
 
 def check_thresholds(cfg: MouthOpen, source=None) -> None:

@@ -25,7 +25,9 @@ def test_simulate_with_the_option_delivers_a_bite_the_open_mouth_started(tmp_pat
     assert u4["source"] == "action:X4" and u4["data"]["mouth"] == "open"
     assert u4["data"]["mouth_open_ratio"] > open_threshold()
     u6 = fires["u6_X6_X7"]["event"]
-    assert u6["data"]["mouth"] == "closed" and u6["data"]["bite"] == 1
+    # at the stand-off the camera is past the mouth: the spoon's load cell counts the bite
+    # (the load fell at the mouth), never the simulated person's own bite_taken event
+    assert u6["data"]["by"] == "load" and u6["data"]["bite"] == 1, u6
 
 
 def test_a_person_who_never_opens_the_mouth_gets_no_approach():
