@@ -127,7 +127,10 @@ def test_the_page_speaks_the_meal_and_keeps_only_what_is_true(srv, page):
     expect(say).to_have_text("Ready for the meal", timeout=WAIT)
     expect(nxt).to_contain_text("Press Start meal")
     expect(page.locator("#place-code")).to_have_text("X0")
-    # a refusal of the net, in words; gone once it is no longer true (the meal moved on)
+    # a refusal of the net, in words; gone once it is no longer true (the meal moved on);
+    # posted once this screen holds the seat (it claims it over its websocket), else the
+    # server refuses the client, not the net
+    expect(page.locator("#seat")).to_have_text("This screen controls the arm.", timeout=WAIT)
     page.evaluate("""() => fetch('/api/events', {method: 'POST', body: '{"signal": "u6"}',
         headers: {'Content-Type': 'application/json', 'X-Robobk-Client': robobkPanel.client}})""")
     refusal = page.locator("#refusal")
