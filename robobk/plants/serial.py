@@ -12,10 +12,10 @@ Mapping
 Moves
     A synchronised trapezoid (at any speed scale) is one firmware MOVE whose cruise is the
     trajectory's.  Any other trajectory becomes at most ``max_segments`` MOVEs (absolute
-    targets at evenly spaced knots), each capped at its segment's average speed: the
-    firmware's look-ahead joins them at junction speeds into one profile, so a governed
-    approach never runs faster than the trajectory between two knots, and never stops at a
-    knot.  The firmware never exceeds its speed and acceleration limits.
+    targets at evenly spaced knots), each capped at the slowest speed of the motors and of
+    the spoon inside its segment (``serial_moves``): the firmware's look-ahead joins them
+    at junction speeds into one profile, so a governed approach never runs faster than the
+    trajectory between two knots, and never stops at a knot.  The firmware never exceeds its speed and acceleration limits.
 Clock
     On the arm, :meth:`now` is the host's monotonic clock.  On the simulated firmware it is
     the simulated time (the AVR's cycle count): the simulator runs in lockstep with this
@@ -376,16 +376,16 @@ class SerialPlant:
         fw_id = None
         for j, i in enumerate(idx):
             # the firmware cruises a MOVE at L / duration at most: for a trapezoid its
-            # cruise time; for a knot-to-knot segment, the time it takes at the slowest
-            # speed the trajectory has inside it (a segment that crosses into the governed
-            # zone near the face runs at the governed speed throughout)
+            # cruise time; for a knot-to-knot segment, the time at segment_caps' cap (a
+            # segment crossing into the governed zone runs at the governed speed throughout,
+            # motors and spoon); whole milliseconds rounded up, never a faster cruise
             if cruise is not None:
                 seg_t = cruise
             else:
                 L = float(np.linalg.norm(steps[j] - prev))
                 seg_t = L / caps[j] if caps[j] > 0 else 0.0
             prev = steps[j]
-            ms = int(round(min(65.535, seg_t) * 1000))
+            ms = min(65535, int(np.ceil(seg_t * 1000 - 1e-9)))
             try:
                 r = self.link.command(Command.MOVE, *(int(s) for s in steps[j]), ms)
             except CommandRejected as exc:
