@@ -5,7 +5,7 @@ mutations:
     mechanism: a MOVE's cruise cap bounds only the motors' step speed, not the spoon's speed along the firmware's chord
     file: robobk/plants/serial_moves.py
     find: |
-                cap = min(cap, float(spoon_v[sel].min()) / per_step)
+                cap = min(cap, float(pick(spoon_v[sel])) / per_step)
     replace: |
                 cap = cap
     kills:
