@@ -146,9 +146,19 @@ def run_handeye(args) -> int:
                                 repr(v)) from None
         joints.append(q)
         images.append(_read(vpath.parent / img))
-    # a failed or ill-conditioned solution raises CalibrationError (exit 2): no file written
-    res = calibrate_handeye(joints, images, cam, board, square, method=args.method,
-                            max_spread_mm=args.max_spread_mm, max_spread_deg=args.max_spread_deg)
+    # a failed or ill-conditioned solution is a calibration that failed, not bad input:
+    # exit 1 (as a failing check), the reason on stderr, no file written
+    from ..vision.calibration import CalibrationError
+
+    try:
+        res = calibrate_handeye(joints, images, cam, board, square, method=args.method,
+                                max_spread_mm=args.max_spread_mm,
+                                max_spread_deg=args.max_spread_deg)
+    except CalibrationError as exc:
+        import sys
+
+        print(f"robobk calibrate handeye: failed: {exc}", file=sys.stderr)
+        return 1
     save_camera(cam.with_mount(res.X_3C), args.out,
                 comment=f"robobk calibrate handeye: {res.views_used} views, {res.method}, board spread "
                         f"{res.residual_mm:.2f} mm / {res.residual_deg:.2f} deg")

@@ -129,7 +129,7 @@ def test_handeye_refuses_a_failed_or_ill_conditioned_solution(tmp_path, true_cam
     out = tmp_path / "camera.yaml"
     code = main([*argv, "--out", str(out), *extra])
     err = capsys.readouterr().err
-    assert code == 2, err
+    assert code == 1, err                           # a calibration that failed, as the issue asks
     assert "hand–eye calibration refused" in err and "Traceback" not in err, err
     for f in fragments:
         assert f in err, (f, err)
