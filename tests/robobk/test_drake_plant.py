@@ -248,10 +248,12 @@ class _Sup:
 def _action(plant, poses, cls, place):
     """``cls`` (a feeding action) started in ``place`` on ``plant``: (supervisor, ctx, action, meal)."""
     from robobk.feeding.actions import Meal, load_feeding_params
+    from robobk.sim.perception import SimulatedPerception
     from robobk.supervisor.core import ActionContext
 
+    # the load cell is under test: the simulated sensor, chosen, answers the camera's questions
     meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=load_feeding_params(),
-                arm=plant.arm)
+                arm=plant.arm, perception=SimulatedPerception())
     sup = _Sup(plant)
     ctx = ActionContext(sup, place, cls.__name__)
     act = cls(meal)
