@@ -30,12 +30,24 @@ def time_to_centre(plant, q0, seat_m=(0.0, 0.0, 0.0), params=None, poses=None, l
     (``None``: not within ``limit_s``)."""
     from ..config.poses import load_poses
     from ..feeding.actions import load_feeding_params
+
+    params = params or load_feeding_params()
+    poses = poses or load_poses()
+    halts, plant.cell_halts = getattr(plant, "cell_halts", False), False
+    try:
+        return _time_to_centre(plant, q0, seat_m, params, poses, limit_s)
+    finally:
+        plant.cell_halts = halts
+
+
+def _time_to_centre(plant, q0, seat_m, params, poses, limit_s):
+    # the search alone is timed: the grid's steepest starts (joint 2 near its limit) put the
+    # spoon bowl against the camera, where the spoon's load cell would stop the arm (a
+    # contact; tests/robobk/test_drake_plant.py), so here the cell does not halt it
     from ..motion import trapezoid
     from ..vision.perception import CameraPerception
     from ..vision.servo import FaceSearch
 
-    params = params or load_feeding_params()
-    poses = poses or load_poses()
     arm = plant.arm
     plant.reset(q0=np.asarray(q0, dtype=float))
     plant.person.home = plant.person.home + np.asarray(seat_m, dtype=float)
