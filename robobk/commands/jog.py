@@ -53,9 +53,10 @@ class JogSession:
     raises :class:`~robobk.errors.RobobkError` when a move would come too close to
     something (the command passes the model scene's check)."""
 
-    def __init__(self, plant, arm, poses, clear, speed_scale=0.25, teach=None, out=sys.stdout):
+    def __init__(self, plant, arm, poses, clear, speed_scale=0.25, teach=None, out=None):
         self.plant, self.arm, self.poses, self.clear = plant, arm, poses, clear
-        self.speed_scale, self.teach, self.out = speed_scale, teach, out
+        # the stdout of when the session runs, not of when this module was imported
+        self.speed_scale, self.teach, self.out = speed_scale, teach, out or sys.stdout
 
     def say(self, text) -> None:
         print(text, file=self.out, flush=True)
