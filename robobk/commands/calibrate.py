@@ -61,7 +61,7 @@ def register(subparsers) -> None:
                    help="the hardware file robobk doctor wrote (required on a real port)")
     c.add_argument("--camera", metavar="SRC", default=None,
                    help="the arm camera (required on a real port; with --port sim the twin's "
-                        "rendered view)")
+                        "rendered view, a 9x6 board of 0.025 m squares where the bowl goes)")
     c.add_argument("--out", metavar="DIR", required=True, help="where views.yaml and the images go")
     c.add_argument("--views", type=integer(lo, hi), default=CAPTURE_LIMITS["default_views"],
                    help=f"number of views ({lo}..{hi}; default {CAPTURE_LIMITS['default_views']})")
@@ -241,7 +241,11 @@ def run_capture(args) -> int:
             from ..plants.drake import DrakePlant, DrakePlantOptions
             twin = DrakePlant(sc, None, DrakePlantOptions(camera=True), q0=home)
         plant = SerialPlant(args.port, arm=arm, options=opts, twin=twin, require_stored_home=real)
-        grab = _fresh(source) if source is not None else plant.camera_frame
+        if source is not None:
+            grab = _fresh(source)
+        else:                              # --port sim: the twin's view of the docs' board
+            from ..sim.board import BoardOnTable
+            grab = BoardOnTable(twin)
         capture_views(plant, grab, planned, out, arm, speed_scale=args.speed_scale)
     finally:
         if plant is not None:

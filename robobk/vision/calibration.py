@@ -89,8 +89,12 @@ def find_corners(image, board):
     return cv2.cornerSubPix(gray, corners, (7, 7), (-1, -1), crit)
 
 
-def render_board(camera: CameraModel, X_CB, board, square: float, px_per_square: int = 40):
-    """A grey image of the board (``board`` inner corners) at pose ``X_CB`` in the camera."""
+def render_board(camera: CameraModel, X_CB, board, square: float, px_per_square: int = 40,
+                 with_mask: bool = False, margin: float = 0.0):
+    """A grey image of the board (``board`` inner corners) at pose ``X_CB`` in the camera
+    (the pinhole of ``camera.K``); ``margin``: a white border that many squares wide (the
+    paper of a printed board); ``with_mask``: ``(image, mask)``, the mask 255 where the
+    board is."""
     import cv2
 
     c, r = board
@@ -100,9 +104,12 @@ def render_board(camera: CameraModel, X_CB, board, square: float, px_per_square:
         for j in range(c + 1):
             if (i + j) % 2 == 0:
                 tex[i * s:(i + 1) * s, j * s:(j + 1) * s] = 255
-    # texture pixel (x, y) ↔ board point ((x/s − 1)·square, (y/s − 1)·square, 0): corner (0, 0)
-    # of the inner grid is texture pixel (s, s)
-    S = np.array([[square / s, 0, -square], [0, square / s, -square], [0, 0, 1.0]])
+    m = int(round(margin * s))
+    tex = np.pad(tex, m, constant_values=255)
+    # texture pixel (x, y) ↔ board point ((x − s − m)/s·square, (y − s − m)/s·square, 0):
+    # corner (0, 0) of the inner grid is texture pixel (s + m, s + m)
+    o = -square * (s + m) / s
+    S = np.array([[square / s, 0, o], [0, square / s, o], [0, 0, 1.0]])
     X = np.asarray(X_CB, float)
     H = camera.K @ np.column_stack([X[:3, 0], X[:3, 1], X[:3, 3]]) @ S
     img = cv2.warpPerspective(tex, H, (camera.width, camera.height), flags=cv2.INTER_AREA,
@@ -110,7 +117,8 @@ def render_board(camera: CameraModel, X_CB, board, square: float, px_per_square:
     mask = cv2.warpPerspective(np.full_like(tex, 255), H, (camera.width, camera.height),
                                flags=cv2.INTER_NEAREST, borderValue=0)
     out = np.where(mask > 0, img, 128).astype(np.uint8)       # the board on a mid-grey ground
-    return np.repeat(out[:, :, None], 3, axis=2)
+    out = np.repeat(out[:, :, None], 3, axis=2)
+    return (out, mask) if with_mask else out
 
 
 @dataclass(frozen=True)
