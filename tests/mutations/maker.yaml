@@ -71,3 +71,13 @@ mutations:
       bad = np.flatnonzero(goal > np.inf)
     kills:
       - "tests/robobk/test_jog.py::test_jogs_move_within_the_limits_and_refuse_beyond"
+
+  - id: wiring-diagram-off-by-one-port
+    mechanism: the wiring diagram names PORTB's pins one Uno pin off (a maker wires the limits, the enable and joint 4 to the wrong headers)
+    file: scripts/wiring_svg.py
+    find: |
+      _PORTS = {"PORTD": ("D", 0, "PD"), "PORTB": ("D", 8, "PB"), "PORTC": ("A", 0, "PC")}
+    replace: |
+      _PORTS = {"PORTD": ("D", 0, "PD"), "PORTB": ("D", 9, "PB"), "PORTC": ("A", 0, "PC")}
+    kills:
+      - "tests/firmware/test_fw_wiring.py::test_the_committed_diagram_is_what_pins_h_gives"

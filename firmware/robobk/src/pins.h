@@ -27,6 +27,7 @@
 #define DIR_Y_BIT   6
 #define DIR_Z_BIT   7
 #define DIR_MASK    ((1 << DIR_X_BIT) | (1 << DIR_Y_BIT) | (1 << DIR_Z_BIT))
+#define DIR_PORT    STEP_PORT    /* step and dir share PORTD */
 
 #define EN_PORT     PORTB
 #define EN_DDR      DDRB
@@ -45,7 +46,10 @@
 #define POWER_BIT   5            /* A5: contactor feedback, high = motor power on */
 #define IN_PULLUPS  ((1 << ABORT_BIT) | (1 << HOLD_BIT) | (1 << RESUME_BIT) | (1 << POWER_BIT))
 
-#define J4B_MASK    ((1 << 4) | (1 << 5))   /* IN1 D12 = PB4, IN2 D13 = PB5 (IN3, IN4: 74HC02) */
+#define J4B_PORT    EN_PORT      /* with the enable line: one PORTB write (stepper.cpp) */
+#define J4B_IN1_BIT 4
+#define J4B_IN2_BIT 5
+#define J4B_MASK    ((1 << J4B_IN1_BIT) | (1 << J4B_IN2_BIT))   /* IN1 D12 = PB4, IN2 D13 = PB5 (IN3, IN4: 74HC02) */
 
 #define HX_PORT     PORTC
 #define HX_PIN      PINC
