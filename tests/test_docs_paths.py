@@ -60,8 +60,8 @@ def test_the_build_guides_commands_parse():
     from robobk.cli import build_parser
 
     text = (ROOT / "docs" / "build.md").read_text(encoding="utf-8")
-    blocks = re.findall(r"```\n(.*?)```", text, re.S)
-    lines = " ".join(b.replace("\\\n", " ") for b in blocks).replace(" robobk ", "\nrobobk ")
+    blocks = re.findall(r"^[ \t]*```(?:sh)?\n(.*?)^[ \t]*```", text, re.S | re.M)
+    lines = " ".join(re.sub(r"\\\n\s*", " ", b) for b in blocks).replace(" robobk ", "\nrobobk ")
     cmds = [ln.strip() for ln in lines.splitlines() if ln.strip().startswith("robobk ")]
     # inline command lines (a command with options; a bare `robobk doctor` is a name)
     cmds += [c for c in re.findall(r"`(robobk [^`]+)`", " ".join(text.split())) if " --" in c]
