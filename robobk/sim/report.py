@@ -1,4 +1,6 @@
-"""The HTML summary of a simulated meal: numbers and three plots (matplotlib, embedded PNG).
+"""The HTML summary of a meal (``robobk simulate``, ``robobk run``): the verdict, the bites,
+the time in each state, the faults (:mod:`robobk.sim.meal_page`), and three plots
+(matplotlib, embedded PNG).
 
 Plots: the joint angles over time; the spoon's speed against its distance to
 the mouth (with P12's limits drawn); the state timeline of the net.
@@ -91,14 +93,38 @@ def camera_frames(result) -> list[tuple[str, str]]:
     return out
 
 
+#: the figures at the top of the page: (summary key, label)
+KEY_FIGURES = [("bites_delivered", "bites delivered"), ("bites_requested", "bites requested"),
+               ("final_place", "final place"), ("plant_time_s", "plant time (s)"),
+               ("sim_time_s", "simulated time (s)"), ("wall_time_s", "wall time (s)"),
+               ("safety_verdict", "safety verdict"),
+               ("peak_speed_near_face_mps", "peak spoon speed near the face (m/s)"),
+               ("min_mouth_distance_m", "closest spoon-to-mouth distance (m)")]
+
+
+def _detail(v) -> str:
+    if isinstance(v, dict):
+        return ", ".join(f"{k} {_detail(x)}" for k, x in v.items())
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_detail(x) for x in v) + "]"
+    return "–" if v is None else str(v)
+
+
 def write_html(path, result, summary: dict, heading: str = "Simulated meal") -> None:
     """Write the report to ``path`` (``heading``: "Simulated meal", or "Meal on PORT" for
-    ``robobk run``)."""
+    ``robobk run``): the verdict and why, the key figures, the bites, the time in each
+    state, the faults, the plots, the camera's frames, the links to the log and
+    summary.json, and every other figure of the summary."""
+    from .meal_page import meal_facts
+
     verdict = summary.get("safety_verdict", "?")
+    facts = meal_facts(summary, result.timeline, result.supervisor.now())
+    shown = {k for k, _ in KEY_FIGURES} | {"trail", "why", "ok", "log", "html", "violations"}
     doc = render("robobk", "meal.html.j2", title=f"RoboBK: {heading.lower()}", heading=heading,
-                 verdict=verdict, trail=summary.get("trail", []), figures=figures(result),
-                 camera=camera_frames(result),
-                 rows=[(k, json.dumps(v)) for k, v in summary.items() if k != "trail"])
+                 verdict=verdict, ok=summary.get("ok"), why=summary.get("why", ""),
+                 trail=summary.get("trail", []), figures=figures(result),
+                 camera=camera_frames(result), facts=facts,
+                 key_figures=[(label, summary[k]) for k, label in KEY_FIGURES if k in summary],
+                 rows=[(k, _detail(v)) for k, v in summary.items() if k not in shown])
     with open(path, "w", encoding="utf-8") as f:
         f.write(doc)
-

@@ -162,6 +162,11 @@ def test_an_unsafe_run_fails(tmp_path, capsys):
     assert s["final_place"] == "X8" and s["drives_enabled"] is False
     assert [f["event"] for f in s["faults"]] == ["safety_violation"]
     assert s["faults"][0]["data"]["property"] == "P12"
+    # the page names the fault: when, what and the monitor's message
+    from tests.htmlpage import Page
+    faults = Page((tmp_path / "run" / "summary.html").read_text()).rows("faults")
+    assert any(r[1] == "P12 violated" and "limit 0.03 m/s" in r[2] for r in faults), faults
+    assert any(r[1] == "safety_violation" for r in faults), faults
     # the log alone gives the same verdict and figures (a confirmed failure: exit 1)
     code, r = audit_of(tmp_path / "run" / "log.jsonl", capsys)
     assert code == 1 and r["same_as_run"] and r["verdict"] == r["run_verdict"] == "fail: P12"
@@ -217,3 +222,29 @@ def test_a_refused_input_creates_no_output_directory(tmp_path, capsys, command):
     err = capsys.readouterr().err
     assert code == 2 and ("event_signals.estop_pressed" in err or "emergency signal" in err), err
     assert not out.exists()
+
+
+def test_the_meal_page_shows_the_bites_the_states_and_the_log(three_bites):
+    """summary.html is a page a caregiver reads: each bite with its time, the time in each
+    state, the faults (none here), the plots, and a link to the log that resolves."""
+    from tests.htmlpage import Page
+
+    _, out = three_bites
+    s = json.loads((out / "summary.json").read_text())
+    page = Page((out / "summary.html").read_text())
+    bites = page.rows("bites")
+    assert [int(r[0]) for r in bites] == [1, 2, 3]
+    # delivered when the meal says it was (the summary's time per bite, summed)
+    t = 0.0
+    for row, dt in zip(bites, s["time_per_bite_s"]):
+        t += dt
+        assert float(row[1]) == pytest.approx(t, abs=0.1), (bites, s["time_per_bite_s"])
+        assert 0 < float(row[2]) < dt                       # the cycle from the scoop
+    states = page.rows("states")
+    assert [r[0] for r in states] == s["trail"]
+    assert sum(float(r[2]) for r in states) == pytest.approx(s["sim_time_s"], abs=0.05 * len(states))
+    assert "faults" not in page.tables and page.texts["faults"].startswith("none")
+    assert page.images == 3                                 # joints, speed, timeline
+    assert "log.jsonl" in page.links and (out / "log.jsonl").is_file()
+    figures = dict(page.rows("figures", header=False))
+    assert figures["bites delivered"] == "3" and figures["safety verdict"] == "pass"
