@@ -184,7 +184,10 @@ def check(name, r, d: Path):
         assert math.degrees(math.acos(min(1.0, (np.trace(E[:3, :3]) - 1) / 2))) < 1.0, r["out"]
     elif name == "verify-model":
         assert (d / "verification-report" / "model-report.html").is_file()
-        assert re.search(r"(\d+)/\1 model checks passed", r["out"]), r["out"][-500:]
+        m = re.search(r"(\d+)/\1 model checks passed", r["out"])
+        assert m, r["out"][-500:]
+        said = re.search(r"check the model: (\d+) checks", GUIDE.read_text(encoding="utf-8"))
+        assert said and said.group(1) == m.group(1), "docs/build.md gives another number of checks"
     elif name == "jog":                          # look_at_bowl re-taught 2 degrees along J1
         from robobk.config.poses import load_poses
         shipped, taught = load_poses()["look_at_bowl"], load_poses(d / "my-poses.yaml")["look_at_bowl"]
