@@ -1,0 +1,1 @@
+"""Printed parts (placeholder)."""
