@@ -48,8 +48,10 @@ bearings:                        # bore x outer diameter x width, mass
   joint: {model: 61810ZZ, bore_mm: 50.0, od_mm: 65.0, width_mm: 7.0, mass_g: 52.0}
   idler: {model: 683ZZ, bore_mm: 3.0, od_mm: 7.0, width_mm: 3.0, mass_g: 0.5}
 camera:                          # the OV5640 UVC board of models/camera.yaml (docs/vision.md)
-  board_mm: [32.0, 32.0]
-  hole_spacing_mm: 28.0          # M2 holes on a 28 mm square
+  board_mm: [22.0, 32.0]         # across the joint axis, along the forearm: a module at most 22 mm
+                                 # across (as the hand model's camera); a 32 mm one touches the
+                                 # upper arm at home or the spoon at detect (the assembly check)
+  hole_spacing_mm: 17.0          # its M2 holes, this far apart
   lens_holder_mm: 16.0           # the M12 holder's square footprint
   mass_g: 8.0
   offset_mm: 4.41                # the camera's axis this far back from the wrist along the forearm

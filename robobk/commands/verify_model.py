@@ -17,6 +17,9 @@ def register(sub) -> None:
     p.add_argument("--out", metavar="DIR", default="verification-report",
                    help="report directory (default: %(default)s)")
     p.add_argument("--json", action="store_true", help="also print model-report.json on stdout")
+    p.add_argument("--printed", metavar="DIR", nargs="?", const="models/printed",
+                   help="check the printed arm's model (robobk parts; default DIR "
+                        "%(const)s) and say which figures changed against the hand estimates")
     p.set_defaults(func=run)
 
 
@@ -27,4 +30,15 @@ def run(args) -> int:
         print(f"robobk verify-model: error: the arm-model checks are not available ({exc})",
               file=sys.stderr)
         return 2
-    return int(run_model_verification(args.out, as_json=args.json) or 0)
+    printed = None
+    if args.printed is not None:
+        from pathlib import Path
+
+        from robobk.errors import DataFileError
+        from robobk.parts.model import PRINTED_DIR
+
+        printed = PRINTED_DIR if args.printed == "models/printed" else Path(args.printed)
+        if not (printed / "model.json").is_file() or not (printed / "robobk.urdf").is_file():
+            raise DataFileError(str(printed), None, "a printed arm's model (robobk.urdf and "
+                                "model.json, written by robobk parts)", "no such model")
+    return int(run_model_verification(args.out, as_json=args.json, printed=printed) or 0)

@@ -146,6 +146,7 @@ def part_solids(arm, parts, layout=None) -> dict:
     ten = ten.cut(cyl("z", (idl.od_mm + P.fits.bearing_press_mm) / 2, w, th + 1, (40, 0)))
     ten = ten.cut(box(6, 24, -1.7 - tol / 2, 1.7 + tol / 2, -1, w + 1))
     ten = ten.translate((m1x / 2 - 20, y - w - 12, L.base_h - w - th))
+    L.idler_at = (m1x / 2 + 20, y - w - 12, L.base_h - w - th + w + idl.width_mm / 2)
     out["belt_tensioner"] = ("base_link", ten, "+z")
     # J1's belt, in the base: the column's pulley on the column's spigot
     pz = -L.base_h + w + 2
@@ -160,17 +161,27 @@ def part_solids(arm, parts, layout=None) -> dict:
                               pz + b.width_mm - 0.01, 0.01))
     column = column.cut(cyl("z", cb.bore_mm / 2 - w, pz, w + 0.01))
     out["column"] = ("Link_1", column, "+z")
-    # the shoulder housing: a cheek on the column carrying J2's bearing
-    cx0, cx1 = L.shoulder_x + 2, L.shoulder_x + 2 + L.joint_bw + w
-    cheek = box(cx0, cx1, -L.joint_boss / 2, L.joint_boss / 2, col_top, L.column_h)
-    cheek = cheek.union(cyl("x", L.joint_boss / 2, cx0, cx1, (0, L.column_h)))
-    cheek = cheek.cut(cyl("x", L.joint_seat / 2, cx0 - 1, cx0 + L.joint_bw, (0, L.column_h)))
-    cheek = cheek.cut(cyl("x", P.bearings["joint"].bore_mm / 2, cx0 - 1, cx1 + 1, (0, L.column_h)))
-    out["shoulder_housing"] = ("Link_1", cheek, "+x")
-    # J2 and J3 motor mounts: plates behind the column (+y), the motors along the joint axis,
-    # one above the other, each its belt's centre distance below the shoulder
+    # the shoulder housing: a cheek outboard of the upper arm carrying J2's bearing, bridged to
+    # the column below the arm's swing (the camera passes inboard of the shoulder at home)
     t2, s2 = g.link_section_mm
-    xp = L.shoulder_x - t2 + 1
+    cx1 = L.shoulder_x - t2 - 2
+    cx0 = cx1 - L.joint_bw - w
+    L.shoulder_bearing_x = cx1 - L.joint_bw / 2
+    cheek = box(cx0, cx1, -L.joint_boss / 2, L.joint_boss / 2, col_top - 2 * w, L.column_h)
+    cheek = cheek.union(cyl("x", L.joint_boss / 2, cx0, cx1, (0, L.column_h)))
+    cheek = cheek.union(box(cx0, -R + w, -L.joint_boss / 2, L.joint_boss / 2, col_top - 2 * w,
+                            col_top))
+    cheek = cheek.cut(cyl("x", L.joint_seat / 2, cx1 - L.joint_bw, cx1 + 1, (0, L.column_h)))
+    cheek = cheek.cut(cyl("x", P.bearings["joint"].bore_mm / 2, cx0 - 1, cx1 + 1, (0, L.column_h)))
+    out["shoulder_housing"] = ("Link_1", cheek, "-z")
+    # J2's pulley outboard of the cheek (on the upper arm's hub through the bearing), J3's
+    # compound pulley outboard of that, turning on the shoulder axle
+    p2x = cx0 - 2 - b.width_mm
+    p3x = p2x - 2 - b.width_mm
+    # J2 and J3 motor mounts: plates behind the column (+y), the motors along the joint axis,
+    # one above the other, each its belt's centre distance below the shoulder, their pulleys
+    # in their belts' planes
+    xp = p2x + b.width_mm + 1
     spans = []
     for j in ("J2", "J3"):
         m = P.motors[j]
@@ -189,7 +200,7 @@ def part_solids(arm, parts, layout=None) -> dict:
         spans.append((mz - half, mz + half))
         yc = R + w + m.frame_mm / 2
         plate = box(xp, xp + w, R - 2, R + m.frame_mm + 2 * w, mz - half, mz + half)
-        plate = plate.union(box(xp, xp + 30, R - 2, R - 2 + w, mz - half, mz + half))
+        plate = plate.union(box(xp, 0.0, R - 2, R - 2 + w, mz - half, mz + half))
         plate = nema_holes(plate, "x", xp + w / 2, (yc, mz), w, n17.hole_spacing_mm,
                            n17.boss_diameter_mm, n17.screw_mm, tol)
         out[f"{j.lower()}_motor_mount"] = ("Link_1", plate, "+y")
@@ -211,12 +222,11 @@ def part_solids(arm, parts, layout=None) -> dict:
     out["upper_arm"] = ("Link_2", upper, "+x")
     out["shoulder_pulley"] = ("Link_2", pulley(b.J2.joint_teeth, b.pitch_mm, b.width_mm,
                                                jb.bore_mm - 2 * w, "x",
-                                               ux0 - b.width_mm - 1), "+x")
+                                               p2x - L.shoulder_x), "+x")
     # J3's compound pulley turns on the shoulder axle, outboard of J2's (driven from the column)
     out["elbow_drive_pulley"] = ("Link_1", pulley(b.J3.joint_teeth, b.pitch_mm, b.width_mm,
                                                   jb.bore_mm - 2 * w, "x",
-                                                  L.shoulder_x + ux0 - 2 * b.width_mm - 2,
-                                                  (0, L.column_h)), "+x")
+                                                  p3x, (0, L.column_h)), "+x")
 
     # forearm (Link_3): elbow boss, beam to the wrist, the 28BYJ-48's ears at the wrist
     t3, s3 = g.forearm_section_mm
@@ -266,6 +276,7 @@ def part_solids(arm, parts, layout=None) -> dict:
         hub = hub.cut(cyl("y", (3.0 + tol) / 2, -20, 20, (L.tool_x, cell_z0 + 2 + k * lc.hole_spacing_mm)))
     out["spoon_holder"] = ("Link_4", hub, "+x")
     cz1 = cell_z0 + lc.size_mm[0]
+    L.cell_z = (cell_z0, cz1)
     clamp = box(L.tool_x - 6, L.tool_x + 6, -lc.size_mm[1] / 2 - w, lc.size_mm[1] / 2 + w,
                 cz1 - 8, cz1 + 6)
     clamp = clamp.cut(box(L.tool_x - lc.size_mm[2] / 2 - tol, L.tool_x + lc.size_mm[2] / 2 + tol,

@@ -88,8 +88,24 @@ def model_checks(scenario=None, arm=None, rng=0):
     return checks, plot_data
 
 
+def printed_checks(model_dir=None):
+    """Every model check on the printed arm (:mod:`verification.model.printed`)."""
+    from robobk.parts.model import printed_scenario
+
+    from .printed import check_printed
+
+    checks, data = model_checks(printed_scenario(model_dir))
+    by = {c.id: c for c in checks}
+    figures = {"peak_torque_Nm": by["load.drake_margins"].details["max_torque_Nm"],
+               "largest_payload_N": by["load.largest_payload"].value,
+               "drives_off_gravity_Nm": by["load.drives_off_holding"].details["gravity_motor_Nm"],
+               "horizontal_torque_Nm": by["load.urdf_static_horizontal"].details["torques_Nm"]}
+    checks = [c for c in checks if c.id != "urdf.matches_seed"]
+    return checks + check_printed(model_dir, printed_figures=figures), data
+
+
 def run_model_verification(out_dir, as_json: bool = False, scenario=None, plots: bool = True,
-                           stream=None) -> int:
+                           stream=None, printed=None) -> int:
     """Run the model checks and write ``model-report.html`` / ``.json`` to ``out_dir``.
 
     Parameters
@@ -102,6 +118,9 @@ def run_model_verification(out_dir, as_json: bool = False, scenario=None, plots:
         Defaults to ``models/scenario.yaml``.
     plots : bool
         Draw the matplotlib figures into the HTML report.
+    printed : path, optional
+        Check the printed arm's model in this directory (``robobk parts``) instead, and
+        compare it with the hand-estimated URDF.
 
     Returns
     -------
@@ -114,7 +133,7 @@ def run_model_verification(out_dir, as_json: bool = False, scenario=None, plots:
 
     stream = stream or sys.stdout
     t0 = time.perf_counter()
-    checks, data = model_checks(scenario)
+    checks, data = printed_checks(printed) if printed else model_checks(scenario)
     figs = make_plots(data) if plots else {}
     seconds = time.perf_counter() - t0
     meta = {"seconds": seconds, "drake": getattr(pydrake, "__version__", "1.x"), "notes": NOTES}

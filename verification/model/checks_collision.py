@@ -33,6 +33,9 @@ def _bounding_radius(shape) -> float:
         return float(np.hypot(shape.radius(), shape.length() / 2))
     if name == "Sphere":
         return float(shape.radius())
+    if name in ("Convex", "Mesh"):           # the printed arm's convex pieces (robobk parts)
+        hull = shape.GetConvexHull()
+        return max(float(np.linalg.norm(hull.vertex(i))) for i in range(hull.num_vertices()))
     raise ValueError(f"no bounding radius for a {name} collision shape")
 
 
