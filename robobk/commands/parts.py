@@ -30,6 +30,13 @@ def register(sub):
 
 
 def run(args) -> int:
+    from ..kinematics import load_arm
+    from ..parts.geometry import Layout
+    from ..parts.spec import load_parts
+
+    arm = load_arm(args.arm)                 # the data first: a bad file costs no CAD import
+    parts = load_parts(args.parts)
+    Layout(arm, parts)
     try:
         import cadquery  # noqa: F401
         import trimesh  # noqa: F401
@@ -37,12 +44,7 @@ def run(args) -> int:
         print(f"robobk parts: error: the CAD library is not installed ({exc}); "
               "install it with make setup (cadquery, trimesh)", file=sys.stderr)
         return 2
-    from ..kinematics import load_arm
     from ..parts import generate
-    from ..parts.spec import load_parts
-
-    arm = load_arm(args.arm)
-    parts = load_parts(args.parts)
     if args.model_only:
         bill = generate(args.out, arm, parts, cad=False, picture=False, model_dir=args.out,
                         urdf_uri=_package_uri(args.out))

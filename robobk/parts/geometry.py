@@ -51,6 +51,23 @@ class Layout:
         self.joint_seat = jb.od_mm + parts.fits.bearing_press_mm
         self.joint_boss = jb.od_mm + 2 * self.wall
         self.joint_bw = jb.width_mm
+        # J2's and J3's motors behind the column, one above the other, each its belt's centre
+        # distance below the shoulder
+        self.motor_z, spans = {}, []
+        for j in ("J2", "J3"):
+            m, c = parts.motors[j], getattr(parts.belts, j).centre_mm
+            mz, half = self.column_h - c, m.frame_mm / 2 + self.wall
+            if mz < half:
+                raise DataFileError(parts.file, f"belts.{j}.centre_mm",
+                                    f"at most {self.column_h - half:g} mm (the motor above the "
+                                    "base)", f"{c:g} mm")
+            for lo, hi in spans:
+                if mz - half < hi and lo < mz + half:
+                    raise DataFileError(parts.file, f"belts.{j}.centre_mm",
+                                        "motors J2 and J3 one above the other, not overlapping "
+                                        f"(centres {2 * half:g} mm apart at least)", f"{c:g} mm")
+            spans.append((mz - half, mz + half))
+            self.motor_z[j] = mz
 
 
 # ----------------------------------------------------------------- primitives
@@ -182,22 +199,9 @@ def part_solids(arm, parts, layout=None) -> dict:
     # one above the other, each its belt's centre distance below the shoulder, their pulleys
     # in their belts' planes
     xp = p2x + b.width_mm + 1
-    spans = []
     for j in ("J2", "J3"):
         m = P.motors[j]
-        mz = L.column_h - getattr(b, j).centre_mm
-        half = m.frame_mm / 2 + w
-        if mz < half:
-            raise DataFileError(parts.file, f"belts.{j}.centre_mm",
-                                f"at most {L.column_h - half:g} mm (the motor above the base)",
-                                f"{getattr(b, j).centre_mm:g} mm")
-        for lo, hi in spans:
-            if mz - half < hi and lo < mz + half:
-                raise DataFileError(parts.file, f"belts.{j}.centre_mm",
-                                    "motors J2 and J3 one above the other, not overlapping "
-                                    f"(centres {2 * half:g} mm apart at least)",
-                                    f"{getattr(b, j).centre_mm:g} mm")
-        spans.append((mz - half, mz + half))
+        mz, half = L.motor_z[j], m.frame_mm / 2 + w
         yc = R + w + m.frame_mm / 2
         plate = box(xp, xp + w, R - 2, R + m.frame_mm + 2 * w, mz - half, mz + half)
         plate = plate.union(box(xp, 0.0, R - 2, R - 2 + w, mz - half, mz + half))

@@ -26,7 +26,7 @@ import numpy as np
 
 from .check import Check
 
-__all__ = ["check_printed", "urdf_inertials"]
+__all__ = ["check_printed", "check_up_to_date", "urdf_inertials"]
 
 DISTAL = {"J1": ["Link_1", "Link_2", "Link_3", "Link_4", "Camera_Link"],
           "J2": ["Link_2", "Link_3", "Link_4", "Camera_Link"],
@@ -73,23 +73,30 @@ def _load_figures(sc, arm):
             "horizontal_torque_Nm": by["load.urdf_static_horizontal"].details["torques_Nm"]}
 
 
+def check_up_to_date(mdir, arm) -> Check:
+    """``printed.up_to_date``: the model's stamp is the current files' (module docstring)."""
+    from robobk.parts.spec import PARTS_FILE, model_hash
+
+    doc = json.loads((Path(mdir) / "model.json").read_text())
+    stamp = model_hash(arm.file, PARTS_FILE)
+    return Check("printed.up_to_date",
+                 f"the printed model in {mdir} was generated from the current arm.yaml, "
+                 f"parts.yaml and parts code (stamp {doc['stamp'][:12]}…, files "
+                 f"{stamp[:12]}…)" + ("" if doc["stamp"] == stamp else
+                                      f"; regenerate it: robobk parts --out {mdir} --model-only"),
+                 doc["stamp"] == stamp, doc["stamp"][:12], stamp[:12])
+
+
 def check_printed(model_dir=None, arm=None, printed_figures=None) -> list[Check]:
     """The three ``printed.*`` checks (module docstring)."""
     from robobk.config.scenario import default_scenario
     from robobk.kinematics import default_arm
     from robobk.parts.model import PRINTED_DIR, printed_scenario
-    from robobk.parts.spec import PARTS_FILE, model_hash
 
     arm = arm or default_arm()
     mdir = Path(model_dir or PRINTED_DIR)
     doc = json.loads((mdir / "model.json").read_text())
-    stamp = model_hash(arm.file, PARTS_FILE)
-    out = [Check("printed.up_to_date",
-                 f"the printed model in {mdir} was generated from the current arm.yaml, "
-                 f"parts.yaml and parts code (stamp {doc['stamp'][:12]}…, files "
-                 f"{stamp[:12]}…)" + ("" if doc["stamp"] == stamp else
-                                      f"; regenerate it: robobk parts --out {mdir} --model-only"),
-                 doc["stamp"] == stamp, doc["stamp"][:12], stamp[:12])]
+    out = [check_up_to_date(mdir, arm)]
     sc_p = printed_scenario(mdir)
     got = urdf_inertials(sc_p.path("urdf"))
     worst = 0.0
