@@ -26,7 +26,7 @@ test: setup
 	$(BIN)/python -m pytest -n $(JOBS) -q --doctest-modules petri robobk verification benchmarks fuzz tests
 
 bench: setup
-	$(BIN)/python -m pip install -q -c constraints.txt -e '.[test,bench]'
+	$(BIN)/python -m pip install -q -c constraints.txt -e '.[test,parts,bench]'
 	$(BIN)/python -m benchmarks
 
 verify: setup
@@ -41,7 +41,7 @@ firmware:
 
 # refresh constraints.txt (the pinned versions every install uses) from what resolves today
 lock: setup
-	$(BIN)/python -m pip install -q --upgrade -e '.[test,bench]'
+	$(BIN)/python -m pip install -q --upgrade -e '.[test,parts,bench]'
 	{ echo "# Pinned versions of every Python package RoboBK installs (with the test and bench"; \
 	  echo "# extras): scripts/setup.sh and make bench install with -c constraints.txt."; \
 	  echo "# Refresh with make lock after changing a dependency in pyproject.toml."; \

@@ -198,3 +198,35 @@ def test_verify_model_refuses_a_stale_printed_model(tmp_path):
     (stale / "model.json").write_text(json.dumps(doc))
     c = check_up_to_date(stale, default_arm())
     assert not c.passed and "robobk parts --out" in c.text
+
+
+def test_the_assembly_check_finds_a_camera_board_too_wide_for_the_arm(tmp_path):
+    """At every named pose the printed parts keep clear of each other; a 32 mm camera board
+    where camera.yaml mounts it touches the arm (docs/build.md, "Printed parts")."""
+    from robobk.config.poses import load_poses
+    from verification.model.scene import ModelScene
+
+    poses = load_poses()
+    scene = ModelScene(printed_scenario())
+    assert min(scene.min_distance(q)[0] for q in poses.values()) >= 0.001
+    wide = tmp_path / "printed"
+    shutil.copytree(PRINTED_DIR, wide)
+    urdf = (wide / "robobk.urdf").read_text()
+    urdf, n = re.subn(r'(<collision name="camera_board_box">\s*<origin xyz="[^"]*"/>\s*'
+                      r'<geometry><box size=")0\.022 ', r"\g<1>0.032 ", urdf)
+    assert n == 1
+    (wide / "robobk.urdf").write_text(urdf)
+    dmd = (wide / "scene.dmd.yaml").read_text()
+    assert "package://robobk/printed/robobk.urdf" in dmd
+    (wide / "scene.dmd.yaml").write_text(dmd.replace("package://robobk/printed/robobk.urdf",
+                                                     (wide / "robobk.urdf").as_uri()))
+    scene = ModelScene(printed_scenario(wide))
+    touching = {name: scene.min_distance(q) for name, q in poses.items()
+                if scene.min_distance(q)[0] < 0.0005}
+    assert touching and all("camera_board_box" in a + b for _, a, b in touching.values())
+
+
+def test_verify_model_printed_names_a_missing_model(tmp_path, capsys):
+    assert main(["verify-model", "--printed", str(tmp_path / "none"), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "robobk parts" in err and "none" in err
