@@ -28,6 +28,7 @@ class Layout:
 
     def __init__(self, arm, parts):
         from ..errors import DataFileError
+        from .spec import where
 
         g = parts.geometry
         self.motor_at = {}           # joint -> (link, (a0, a1) along axis, centre, axis)
@@ -37,7 +38,7 @@ class Layout:
         self.base_h = g.base_height_mm
         self.column_h = d[0] - g.base_height_mm          # Joint_1 -> Joint_2 along z
         if self.column_h < 40.0:
-            raise DataFileError(parts.file or "models/parts.yaml", "geometry.base_height_mm",
+            raise DataFileError(parts.file, where(parts, "geometry", "base_height_mm"),
                                 f"a base lower than d1 - 40 mm ({d[0] - 40:g} mm)",
                                 f"{g.base_height_mm:g} mm")
         self.shoulder_x = -g.shoulder_lateral_mm          # Joint_2 in Link_1 (URDF x)
@@ -58,12 +59,12 @@ class Layout:
             m, c = parts.motors[j], getattr(parts.belts, j).centre_mm
             mz, half = self.column_h - c, m.frame_mm / 2 + self.wall
             if mz < half:
-                raise DataFileError(parts.file, f"belts.{j}.centre_mm",
+                raise DataFileError(parts.file, where(parts, "belts", j, "centre_mm"),
                                     f"at most {self.column_h - half:g} mm (the motor above the "
                                     "base)", f"{c:g} mm")
             for lo, hi in spans:
                 if mz - half < hi and lo < mz + half:
-                    raise DataFileError(parts.file, f"belts.{j}.centre_mm",
+                    raise DataFileError(parts.file, where(parts, "belts", j, "centre_mm"),
                                         "motors J2 and J3 one above the other, not overlapping "
                                         f"(centres {2 * half:g} mm apart at least)", f"{c:g} mm")
             spans.append((mz - half, mz + half))
@@ -237,7 +238,9 @@ def part_solids(arm, parts, layout=None) -> dict:
     fx0 = -L.elbow_x + 2.0
     fx1 = fx0 + t3
     if fx1 > L.wrist_x - 1.0:
-        raise DataFileError(parts.file, "geometry.forearm_section_mm",
+        from .spec import where
+
+        raise DataFileError(parts.file, where(parts, "geometry", "forearm_section_mm"),
                             f"a forearm at most {L.wrist_x - 1 - fx0:g} mm thick (between the "
                             "elbow and the wrist's lateral offset, d3 of arm.yaml)",
                             f"{t3:g} mm")

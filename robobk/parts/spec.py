@@ -22,7 +22,7 @@ from ..config.schema import load_data_yaml, load_dataclass
 from ..errors import DataFileError
 from ..kinematics.arm import MODELS_DIR
 
-__all__ = ["Parts", "PARTS_FILE", "load_parts", "model_hash"]
+__all__ = ["Parts", "PARTS_FILE", "load_parts", "model_hash", "where"]
 
 PARTS_FILE = MODELS_DIR / "parts.yaml"
 
@@ -167,7 +167,17 @@ def load_parts(path=None) -> Parts:
                             "a column around its bearing (>= bearing od + 2 walls, "
                             f"{p.bearings['column'].od_mm + 2 * p.print.wall_mm:g} mm)",
                             f"{p.geometry.column_diameter_mm:g} mm")
-    return Parts(**{**p.__dict__, "file": str(path)})
+    out = Parts(**{**p.__dict__, "file": str(path)})
+    object.__setattr__(out, "_doc", doc)
+    return out
+
+
+def where(parts, *path) -> str:
+    """``line N (a.b.c)`` of a key of the parts file (``key a.b.c`` without its lines)."""
+    doc = getattr(parts, "_doc", None)
+    line = doc.where(path) if doc is not None else None
+    keys = ".".join(str(p) for p in path)
+    return f"{line} ({keys})" if line else f"key {keys}"
 
 
 def model_hash(arm_file, parts_file) -> str:

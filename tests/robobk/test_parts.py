@@ -230,3 +230,23 @@ def test_verify_model_printed_names_a_missing_model(tmp_path, capsys):
     assert main(["verify-model", "--printed", str(tmp_path / "none"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "robobk parts" in err and "none" in err
+
+
+def test_verify_model_passes_on_the_printed_arm_and_says_what_changed(tmp_path):
+    """Done when: every model check (torques, loads, holding, the assembly check along the
+    tour and the approach) passes on the committed printed arm, and the report names the
+    figures that changed against the hand URDF.  About 15 s: the whole verification."""
+    from verification.model import run_model_verification
+
+    import io
+    assert run_model_verification(tmp_path, printed=PRINTED_DIR, plots=False,
+                                  stream=io.StringIO()) == 0
+    report = json.loads((tmp_path / "model-report.json").read_text())
+    by = {c["id"]: c for c in report["checks"]}
+    assert "urdf.matches_seed" not in by
+    for cid in ("printed.up_to_date", "printed.inertia_from_cad", "collision.tour",
+                "collision.feeding", "load.drake_margins", "load.drives_off_holding"):
+        assert by[cid]["passed"], cid
+    text = by["printed.vs_hand"]["text"]
+    assert "Link_1" in text and "42BYGH47" in text and "J2 peak torque" in text
+    assert "largest payload" in text
