@@ -9,8 +9,8 @@ The material and time model (documented in docs/build.md, "Printed parts"):
   fills the rest at ``print.infill``: ``V_ext = S + infill·(V − S)`` with the shell
   ``S = min(V, A·perimeter)`` (A the surface area, V the solid volume);
 * **mass** = PLA's density (``print.density_g_cm3``) × ``V_ext``; the inertia is the solid's
-  scaled to that mass (an even fill: the shell makes the real part slightly stiffer in
-  inertia, by a few per cent);
+  scaled to that mass (an even fill: the solid shell puts more of the real part's mass at its
+  surface, so its inertia is a few per cent larger);
 * **print time** = ``V_ext / print.flow_mm3_s`` + layers × ``print.layer_s`` with layers =
   height in the print orientation / ``print.layer_mm``.
 """
@@ -42,8 +42,10 @@ class Part:
     extra: dict = field(default_factory=dict)
 
     def summary(self) -> dict:
+        cad = self.extra.get("cad_volume_mm3")
         return {"name": self.name, "link": self.link, "print_up": self.print_up,
                 "volume_cm3": round(self.volume_mm3 / 1000, 2),
+                "cad_volume_cm3": None if cad is None else round(cad / 1000, 3),
                 "extruded_cm3": round(self.extruded_mm3 / 1000, 2),
                 "mass_g": round(self.mass_g, 1), "print_min": round(self.print_s / 60, 1),
                 "print_size_mm": [round(x, 1) for x in self.print_size_mm],
@@ -105,7 +107,8 @@ def build_parts(arm, parts, layout=None) -> list[Part]:
     for name, (link, wp, up) in part_solids(arm, parts, layout).items():
         shape = wp.val()
         mesh = _mesh(shape)
-        out.append(Part(name, link, up, mesh, shape, **material(mesh, up, parts.print)))
+        out.append(Part(name, link, up, mesh, shape, **material(mesh, up, parts.print),
+                        extra={"cad_volume_mm3": float(shape.Volume())}))
     return out
 
 

@@ -107,6 +107,8 @@ def test_every_part_is_written_closed_and_fits_the_bed(printed):
     for name in names:
         m = trimesh.load(out / "stl" / f"{name}.stl")          # what a maker slices
         assert m.is_watertight and m.is_volume, name
+        cad = {r["name"]: r for r in bill["parts"]}[name]["cad_volume_cm3"]
+        assert m.volume / 1000 == pytest.approx(cad, rel=0.01), name   # the B-rep's volume
         size = m.bounds[1] - m.bounds[0]
         assert fits_bed(size, BED), (name, size)
         assert m.bounds[0][2] == pytest.approx(0.0, abs=1e-6)   # on the bed
