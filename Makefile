@@ -35,6 +35,7 @@ verify: setup
 	    --compose models/faults.net.yaml --properties models/composed.properties.yaml \
 	    --portions 1000 --cross-check spin --out runs/verify-composed
 	$(BIN)/robobk verify-model --out runs/verify-model
+	$(BIN)/robobk verify-model --printed --out runs/verify-model-printed
 
 firmware:
 	$(MAKE) -C firmware

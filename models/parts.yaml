@@ -43,6 +43,7 @@ nema17:
   hole_spacing_mm: 31.0          # M3 holes on a 31 mm square
   boss_diameter_mm: 22.0         # the motor's centring boss
   screw_mm: 3.0
+  slot_mm: 4.0                   # J2/J3 mounts: holes slotted along the belt (its tensioner)
 bearings:                        # bore x outer diameter x width, mass
   column: {model: 61808ZZ, bore_mm: 40.0, od_mm: 52.0, width_mm: 7.0, mass_g: 28.0}
   joint: {model: 61810ZZ, bore_mm: 50.0, od_mm: 65.0, width_mm: 7.0, mass_g: 52.0}

@@ -35,9 +35,9 @@
   </link>
   <link name="Link_1">
     <inertial>
-      <origin xyz="-0.0419376136 0.0489724206 0.0511395621" rpy="0 0 0"/>
-      <mass value="0.953532373"/>
-      <inertia ixx="0.00218860606" ixy="0.000155523226" ixz="0.000340060223" iyy="0.00179991286" iyz="9.99106803e-05" izz="0.00142808482"/>
+      <origin xyz="-0.041908963 0.0489560137 0.0511411981" rpy="0 0 0"/>
+      <mass value="0.952803848"/>
+      <inertia ixx="0.00218777787" ixy="0.000155137752" ixz="0.000340118674" iyy="0.00179871035" iyz="9.9877208e-05" izz="0.00142713638"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/Link_1.obj"/></geometry>

@@ -119,13 +119,23 @@ def pulley(teeth, pitch, width, bore, axis="z", at=0.0, c=(0.0, 0.0)):
     return cq.Workplane("XY").add(s)
 
 
-def nema_holes(p, axis, at, c, depth, spacing, boss, screw, tol):
-    """Cut a NEMA pattern (centring boss and four screws on a square) through a plate."""
+def nema_holes(p, axis, at, c, depth, spacing, boss, screw, tol, slot=0.0):
+    """Cut a NEMA pattern (centring boss and four screws on a square) through a plate; with
+    ``slot`` > 0 every hole is a slot that long along the plate's second coordinate (the
+    belt's direction: the motor slides to tension its belt)."""
     h = spacing / 2
-    out = p.cut(cyl(axis, (boss + tol) / 2 + 0.5, at - depth, at + depth, c))
-    for u in (-h, h):
-        for v in (-h, h):
-            out = out.cut(cyl(axis, (screw + tol) / 2, at - depth, at + depth, (c[0] + u, c[1] + v)))
+    out = p
+    for u, v, r in [(0.0, 0.0, (boss + tol) / 2 + 0.5)] + [(u, v, (screw + tol) / 2)
+                                                           for u in (-h, h) for v in (-h, h)]:
+        for dv in ((-slot / 2, slot / 2) if slot > 0 else (0.0,)):
+            out = out.cut(cyl(axis, r, at - depth, at + depth, (c[0] + u, c[1] + v + dv)))
+        if slot > 0:
+            a0, a1 = at - depth, at + depth
+            lo = (c[0] + u - r, c[1] + v - slot / 2, c[0] + u + r, c[1] + v + slot / 2)
+            x0, x1, y0, y1, z0, z1 = {
+                "x": (a0, a1, lo[0], lo[2], lo[1], lo[3]),
+                "z": (lo[0], lo[2], lo[1], lo[3], a0, a1)}[axis]
+            out = out.cut(box(x0, x1, y0, y1, z0, z1))
     return out
 
 
@@ -207,7 +217,7 @@ def part_solids(arm, parts, layout=None) -> dict:
         plate = box(xp, xp + w, R - 2, R + m.frame_mm + 2 * w, mz - half, mz + half)
         plate = plate.union(box(xp, 0.0, R - 2, R - 2 + w, mz - half, mz + half))
         plate = nema_holes(plate, "x", xp + w / 2, (yc, mz), w, n17.hole_spacing_mm,
-                           n17.boss_diameter_mm, n17.screw_mm, tol)
+                           n17.boss_diameter_mm, n17.screw_mm, tol, slot=n17.slot_mm)
         out[f"{j.lower()}_motor_mount"] = ("Link_1", plate, "+y")
         L.motor_at[j] = ("Link_1", (xp + w, xp + w + m.length_mm), (yc, mz), "x")
 

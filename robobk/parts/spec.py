@@ -92,6 +92,7 @@ class Nema17:
     hole_spacing_mm: Annotated[float, Field(ge=25, le=40)] = 31.0
     boss_diameter_mm: Annotated[float, Field(ge=15, le=30)] = 22.0
     screw_mm: Annotated[float, Field(ge=2, le=5)] = 3.0
+    slot_mm: Annotated[float, Field(ge=0, le=10)] = 4.0
 
 
 @dataclass(frozen=True)
