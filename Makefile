@@ -26,7 +26,7 @@ test: setup
 	$(BIN)/python -m pytest -n $(JOBS) -q --doctest-modules petri robobk verification benchmarks fuzz tests
 
 bench: setup
-	$(BIN)/python -m pip install -q -c constraints.txt -e '.[test,bench]'
+	$(BIN)/python -m pip install -q -c constraints.txt -e '.[test,parts,bench]'
 	$(BIN)/python -m benchmarks
 
 verify: setup
@@ -35,13 +35,14 @@ verify: setup
 	    --compose models/faults.net.yaml --properties models/composed.properties.yaml \
 	    --portions 1000 --cross-check spin --out runs/verify-composed
 	$(BIN)/robobk verify-model --out runs/verify-model
+	$(BIN)/robobk verify-model --printed --out runs/verify-model-printed
 
 firmware:
 	$(MAKE) -C firmware
 
 # refresh constraints.txt (the pinned versions every install uses) from what resolves today
 lock: setup
-	$(BIN)/python -m pip install -q --upgrade -e '.[test,bench]'
+	$(BIN)/python -m pip install -q --upgrade -e '.[test,parts,bench]'
 	{ echo "# Pinned versions of every Python package RoboBK installs (with the test and bench"; \
 	  echo "# extras): scripts/setup.sh and make bench install with -c constraints.txt."; \
 	  echo "# Refresh with make lock after changing a dependency in pyproject.toml."; \
