@@ -23,7 +23,7 @@ demo: setup
 	$(BIN)/robobk simulate --bites 3
 
 test: setup
-	$(BIN)/python -m pytest -n $(JOBS) -q --doctest-modules petri robobk verification benchmarks fuzz tests
+	$(BIN)/python -m pytest -n $(JOBS) --dist loadgroup -q --doctest-modules petri robobk verification benchmarks fuzz tests
 
 bench: setup
 	$(BIN)/python -m pip install -q -c constraints.txt -e '.[test,parts,bench]'

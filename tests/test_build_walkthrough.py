@@ -36,6 +36,10 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 GUIDE = ROOT / "docs" / "build.md"
 
+# the steps share one walk: under pytest-xdist they must run in one worker (make test uses
+# --dist loadgroup), or each worker would walk the path again
+pytestmark = pytest.mark.xdist_group("build-walkthrough")
+
 
 def guide_steps(text: str) -> list[tuple[str, str | None]]:
     """``(command line, typed input or None)`` for each command of the bring-up section's
@@ -198,6 +202,23 @@ def check(name, r, d: Path):
         s = json.loads((runs[0] / "summary.json").read_text())
         assert s["bites_delivered"] == 1 and s["trail"][-1] == "X0" and s["ok"], s["why"]
         assert (runs[0] / "log.jsonl").is_file() and (runs[0] / "summary.html").is_file()
+        # the whole cycle on the firmware, the twin judging it (this is the suite's one meal
+        # on the simulated firmware at default settings)
+        records = [json.loads(line) for line in (runs[0] / "log.jsonl").read_text().splitlines()]
+        faults = [(round(x["t"], 2), x["name"], x["data"]) for x in records
+                  if x["kind"] == "plant" and not x["name"].startswith("move_")]
+        assert s["trail"] == ["X0", "X1", "X2", "X3", "X4", "X5", "X6", "X7", "X0"], (
+            s["trail"], faults)
+        places = [ln.split("place ")[1].split()[0] for ln in r["err"].splitlines()
+                  if ln.startswith("t=")]
+        assert places == s["trail"], r["err"][-2000:]
+        # the face, the mouth and the food found by the detectors on the twin's rendered frames
+        assert s["vision"]["perception"] == "camera" and s["vision"]["frames"] > 0
+        assert s["violations"] == [] and s["rejected"] == 0 and s["link"]["reconnects"] == 0
+        # P12's speed near the face held, and the spoon did come near it (the check could fail)
+        assert 0.0 < s["peak_speed_near_face_mps"] <= 0.05
+        assert records[0]["kind"] == "start" and records[-1]["kind"] == "end"
+        assert records[-1]["plant"]["homed"] == 0x0F   # the plant that ran was the firmware
         assert "bites 1/1" in r["err"]           # the progress lines as it goes
         from tests.htmlpage import Page          # the report: the bite, the states, the log
         page = Page((runs[0] / "summary.html").read_text())
