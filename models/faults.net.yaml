@@ -33,4 +33,5 @@ transitions:
 - {name: ok_u10, label: u10, inputs: [fault_free], outputs: [fault_free]}
 - {name: ok_u11, label: u11, inputs: [fault_free], outputs: [fault_free]}
 - {name: ok_food_located, label: food_located, inputs: [fault_free], outputs: [fault_free]}
+- {name: ok_move_away, label: move_away, inputs: [fault_free], outputs: [fault_free]}
 initial: {fault_free: 1}

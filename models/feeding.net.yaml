@@ -6,7 +6,8 @@
 format: robobk-net/1
 name: feeding
 description: 'The feeding robot''s supervisor: one token marks the current state (X0-X10); transitions
-  are labelled with the input signals u1-u11 and food_located.'
+  are labelled with the input signals u1-u11, food_located and move_away; the places from_X*
+  remember where the hold place X9 was entered from.'
 places:
 - name: X0
   description: 'waiting: arm parked at the home pose, drives may idle'
@@ -47,6 +48,20 @@ places:
 - name: X10
   description: 'no objects: nothing to pick or nobody to feed; wait for a person'
   action: wait_for_person
+- name: from_X1
+  description: 'X9 came from a pause in X1: Resume continues X1''s step from where the arm stands'
+- name: from_X2
+  description: 'X9 came from a pause in X2: Resume continues X2''s step from where the arm stands'
+- name: from_X3
+  description: 'X9 came from a pause in X3: Resume continues X3''s step from where the arm stands'
+- name: from_X4
+  description: 'X9 came from a pause in X4: Resume continues X4''s step from where the arm stands'
+- name: from_X5
+  description: 'X9 came from a pause in X5: Resume continues X5''s step from where the arm stands'
+- name: from_X6
+  description: 'X9 came from a pause in X6: Resume continues X6''s step from where the arm stands'
+- name: from_X8
+  description: 'a stop (X8), and X9 after its release: only the confirmation, which re-homes'
 transitions:
 - name: u1_X0_X1
   label: u1
@@ -117,90 +132,190 @@ transitions:
   label: u10
   description: 'pause: motion halts and holds'
   inputs: [X1]
-  outputs: [X9]
+  outputs: [X9, from_X1]
 - name: u10_X2_X9
   label: u10
   description: 'pause: motion halts and holds'
   inputs: [X2]
-  outputs: [X9]
+  outputs: [X9, from_X2]
 - name: u10_X3_X9
   label: u10
   description: 'pause: motion halts and holds'
   inputs: [X3]
-  outputs: [X9]
+  outputs: [X9, from_X3]
 - name: u10_X4_X9
   label: u10
   description: 'pause: motion halts and holds'
   inputs: [X4]
-  outputs: [X9]
+  outputs: [X9, from_X4]
 - name: u10_X5_X9
   label: u10
   description: 'pause: motion halts and holds'
   inputs: [X5]
-  outputs: [X9]
+  outputs: [X9, from_X5]
 - name: u10_X6_X9
   label: u10
   description: 'pause: motion halts and holds'
   inputs: [X6]
-  outputs: [X9]
+  outputs: [X9, from_X6]
 - name: u8_X0_X8
   label: u8
   description: emergency stop
   inputs: [X0]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X1_X8
   label: u8
   description: emergency stop
   inputs: [X1]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X2_X8
   label: u8
   description: emergency stop
   inputs: [X2]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X3_X8
   label: u8
   description: emergency stop
   inputs: [X3]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X4_X8
   label: u8
   description: emergency stop
   inputs: [X4]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X5_X8
   label: u8
   description: emergency stop
   inputs: [X5]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X6_X8
   label: u8
   description: emergency stop
   inputs: [X6]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X7_X8
   label: u8
   description: emergency stop
   inputs: [X7]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u8_X9_X8
   label: u8
-  description: emergency stop
+  description: 'emergency stop (X9''s memory stays with X8 until the release)'
   inputs: [X9]
   outputs: [X8]
 - name: u8_X10_X8
   label: u8
   description: emergency stop
   inputs: [X10]
-  outputs: [X8]
+  outputs: [X8, from_X8]
 - name: u9_X8_X9
   label: u9
   description: 'e-stop released: wait for confirmation, nothing moves'
-  inputs: [X8]
-  outputs: [X9]
+  inputs: [X8, from_X8]
+  outputs: [X9, from_X8]
+- name: u9_X8_X9_from_X1
+  label: u9
+  description: 'e-stop released: wait for confirmation, nothing moves (the pause in X1 is forgotten)'
+  inputs: [X8, from_X1]
+  outputs: [X9, from_X8]
+- name: u9_X8_X9_from_X2
+  label: u9
+  description: 'e-stop released: wait for confirmation, nothing moves (the pause in X2 is forgotten)'
+  inputs: [X8, from_X2]
+  outputs: [X9, from_X8]
+- name: u9_X8_X9_from_X3
+  label: u9
+  description: 'e-stop released: wait for confirmation, nothing moves (the pause in X3 is forgotten)'
+  inputs: [X8, from_X3]
+  outputs: [X9, from_X8]
+- name: u9_X8_X9_from_X4
+  label: u9
+  description: 'e-stop released: wait for confirmation, nothing moves (the pause in X4 is forgotten)'
+  inputs: [X8, from_X4]
+  outputs: [X9, from_X8]
+- name: u9_X8_X9_from_X5
+  label: u9
+  description: 'e-stop released: wait for confirmation, nothing moves (the pause in X5 is forgotten)'
+  inputs: [X8, from_X5]
+  outputs: [X9, from_X8]
+- name: u9_X8_X9_from_X6
+  label: u9
+  description: 'e-stop released: wait for confirmation, nothing moves (the pause in X6 is forgotten)'
+  inputs: [X8, from_X6]
+  outputs: [X9, from_X8]
 - name: u1_X9_X0
   label: u1
-  description: 'a person confirmed: re-home, then wait'
-  inputs: [X9]
+  description: 'a person confirmed the released stop: re-home, then wait'
+  inputs: [X9, from_X8]
   outputs: [X0]
+- name: u1_X9_X1
+  label: u1
+  description: 'resume: a person confirmed; X1''s step continues from where the arm stands'
+  inputs: [X9, from_X1]
+  outputs: [X1]
+- name: u1_X9_X2
+  label: u1
+  description: 'resume: a person confirmed; X2''s step continues from where the arm stands'
+  inputs: [X9, from_X2]
+  outputs: [X2]
+- name: u1_X9_X3
+  label: u1
+  description: 'resume: a person confirmed; X3''s step continues from where the arm stands'
+  inputs: [X9, from_X3]
+  outputs: [X3]
+- name: u1_X9_X4
+  label: u1
+  description: 'resume: a person confirmed; X4''s step continues from where the arm stands'
+  inputs: [X9, from_X4]
+  outputs: [X4]
+- name: u1_X9_X5
+  label: u1
+  description: 'resume: a person confirmed; X5''s step continues from where the arm stands'
+  inputs: [X9, from_X5]
+  outputs: [X5]
+- name: u1_X9_X6
+  label: u1
+  description: 'resume: a person confirmed; X6''s step continues from where the arm stands'
+  inputs: [X9, from_X6]
+  outputs: [X6]
+- name: u10_X9_X0_from_X1
+  label: u10
+  description: 'stop while paused: the meal ends, re-home'
+  inputs: [X9, from_X1]
+  outputs: [X0]
+- name: u10_X9_X0_from_X2
+  label: u10
+  description: 'stop while paused: the meal ends, re-home'
+  inputs: [X9, from_X2]
+  outputs: [X0]
+- name: u10_X9_X0_from_X3
+  label: u10
+  description: 'stop while paused: the meal ends, re-home'
+  inputs: [X9, from_X3]
+  outputs: [X0]
+- name: u10_X9_X0_from_X4
+  label: u10
+  description: 'stop while paused: the meal ends, re-home'
+  inputs: [X9, from_X4]
+  outputs: [X0]
+- name: u10_X9_X0_from_X5
+  label: u10
+  description: 'stop while paused: the meal ends, re-home'
+  inputs: [X9, from_X5]
+  outputs: [X0]
+- name: u10_X9_X0_from_X6
+  label: u10
+  description: 'stop while paused: the meal ends, re-home'
+  inputs: [X9, from_X6]
+  outputs: [X0]
+- name: move_away_X5_X7
+  label: move_away
+  description: 'move away from the mouth: retract to the approach''s start (no bite counted)'
+  inputs: [X5]
+  outputs: [X7]
+- name: move_away_X6_X7
+  label: move_away
+  description: 'move away from the mouth: retract to the approach''s start (no bite counted)'
+  inputs: [X6]
+  outputs: [X7]
 initial: {X0: 1}

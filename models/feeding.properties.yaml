@@ -17,8 +17,10 @@ properties:
   - id: P3
     text: 'E-stop is latched: no path leads from X8 to any of X1-X7 without passing X9 and
       then X0.'
-    formula: AG (X8 -> !E[!X9 U (X1 | X2 | X3 | X4 | X5 | X6 | X7)])
-      & AG (X9 -> !E[!X0 U (X1 | X2 | X3 | X4 | X5 | X6 | X7)])
+    # leaving X8 passes X9 before X0 or any of X1-X7, and X0 before any of X1-X7 (a pause's
+    # X9, entered from X1-X6, may resume its step: only the stop's must go home first)
+    formula: AG (X8 -> !E[!X9 U (X0 | X1 | X2 | X3 | X4 | X5 | X6 | X7)])
+      & AG (X8 -> !E[!X0 U (X1 | X2 | X3 | X4 | X5 | X6 | X7)])
   - id: P4
     text: 'No deadlock, and home is always reachable (X0 is a home state).'
     formula: AG !deadlock & AG EF X0
@@ -43,8 +45,8 @@ properties:
     formula: AG (u8 -> AF[0,0.1] X8)
   - id: T2
     text: 'The approach ends within its bound: from entering X5, the spoon reaches the
-      feeding position (X6), pauses (X9) or stops (X8) within 30.1 s.'
-    formula: AG (X5 -> AF[0,30.1] (X6 | X8 | X9))
+      feeding position (X6), moves away (X7), pauses (X9) or stops (X8) within 30.1 s.'
+    formula: AG (X5 -> AF[0,30.1] (X6 | X7 | X8 | X9))
   - id: T3
     text: 'The spoon never waits at the face longer than 30.1 s: X6 is left within 30.1 s.'
     formula: AG (X6 -> AF[0,30.1] !X6)

@@ -6,6 +6,8 @@
 controls:
   - {id: start, name: Start meal, offers: {X0: u1}}
   - {id: pause, name: Pause, offers: {X1: u10, X2: u10, X3: u10, X4: u10, X5: u10, X6: u10}}
+  # in X9 after a pause: the interrupted step goes on from where the arm stands (no re-homing);
+  # after a released stop: the confirmation, which sends the arm home
   - {id: resume, name: Resume, offers: {X9: u1}}
   # where the net waits for the person: the bite is taken (X6), the person is back (X10)
   - {id: next, name: Next bite, offers: {X6: u6, X10: u7}}
@@ -13,12 +15,15 @@ controls:
   # (the person's switch never offers it; the API needs "confirm": true)
   - {id: release, name: Release stop, offers: {X8: u9}, caregiver: true}
   - {id: stop, name: Stop, offers: {"*": u8}}     # "*": wherever the net enables it
+  # the spoon backs off to the approach's start (X7, the retract; no bite counted), no stop
+  - {id: move_away, name: Move away, offers: {X5: move_away, X6: move_away}}
 # "Done eating": the meal ends and the arm moves away and parks, by these signals in turn
 # (each an event through the net, source user:web).  Mid-meal: pause (u10 -> X9), then the
-# confirmation (u1 -> X0: park).  At the mouth (X6): u6 (not counted as a bite) -> X7 retract,
-# which ends the meal (u10 -> X0).  Never in the latched stop (X8).
-done_eating: {X1: [u10, u1], X2: [u10, u1], X3: [u10, u1], X4: [u10, u1], X5: [u10, u1],
-              X6: [u6], X7: [], X9: [u1], X10: [u10]}
+# end while paused (u10 -> X0: park).  At the mouth (X6): u6 (not counted as a bite) -> X7
+# retract, which ends the meal (u10 -> X0).  In a pause: u10 (after a released stop the net
+# refuses it: Resume sends the arm home there).  Never in the latched stop (X8).
+done_eating: {X1: [u10, u10], X2: [u10, u10], X3: [u10, u10], X4: [u10, u10], X5: [u10, u10],
+              X6: [u6], X7: [], X9: [u10], X10: [u10]}
 stop_control: stop             # any authenticated client may use it (the others need control)
 heartbeat:
   timeout_s: 1.0               # the controlling client silent this long ...
@@ -51,12 +56,14 @@ screens:
   X3: {say: "Scooping food", next: "Press Pause to hold the arm, Stop to stop it."}
   X4: {say: "Looking for your face", next: "Look towards the camera.",
        mouth_open: "Waiting for you to open your mouth"}
-  X5: {say: "Bringing the spoon to your mouth", next: "Keep still; press Stop at any time."}
-  X6: {say: "Take the bite", next: "Press Next bite when you have it, or Done eating."}
+  X5: {say: "Bringing the spoon to your mouth",
+       next: "Keep still; press Move away to back the spoon off, Stop at any time."}
+  X6: {say: "Take the bite",
+       next: "Press Next bite when you have it, Move away, or Done eating."}
   X7: {say: "Moving away from your mouth", next: "The next bite follows by itself."}
   X8: {say: "Stopped — a caregiver must release the stop",
        next: "Caregiver: check the person and the arm, then press Release stop."}
   X9: {say: "Paused: the arm holds still",
-       next: "Press Resume to send the arm home (then Start meal), or Stop."}
+       next: "Press Resume to go on from here (after a stop: to send the arm home), or Stop."}
   X10: {say: "Nothing to do: no food in the bowl, or nobody in view",
         next: "Refill the bowl or come back into view, then press Next bite."}

@@ -16,6 +16,7 @@ places:
 transitions:
 - {name: u1_enable, label: u1, description: 'start or confirm: drives on', inputs: [drives_disabled], outputs: [drives_enabled]}
 - {name: u1_keep, label: u1, description: 'start with drives already on', inputs: [drives_enabled], outputs: [drives_enabled]}
+- {name: u1_resume_move, label: u1, description: 'resume: a confirmation restarts the interrupted move (drives on)', inputs: [drives_enabled, arm_idle], outputs: [drives_enabled, arm_moving]}
 - {name: fl_move, label: food_located, description: 'food seen (needs a portion): move to the bowl', inputs: [arm_idle, bowl], outputs: [arm_moving, bowl]}
 - {name: u2_arrive, label: u2, description: 'at the scoop approach pose', inputs: [arm_moving], outputs: [arm_idle]}
 - {name: u3_scoop, label: u3, description: 'scoop one portion', inputs: [spoon_empty, bowl], outputs: [spoon_loaded]}
@@ -27,6 +28,8 @@ transitions:
 - {name: u7_idle, label: u7, description: 'next bite from rest', inputs: [arm_idle], outputs: [arm_idle]}
 - {name: u10_halt, label: u10, description: 'pause or stop: motion halts', inputs: [arm_moving], outputs: [arm_idle]}
 - {name: u10_idle, label: u10, description: 'pause or stop at rest', inputs: [arm_idle], outputs: [arm_idle]}
+- {name: move_away_moving, label: move_away, description: 'move away from the mouth during the approach: the retract follows', inputs: [arm_moving], outputs: [arm_moving]}
+- {name: move_away_idle, label: move_away, description: 'move away from the mouth at the stand-off: the retract starts', inputs: [arm_idle], outputs: [arm_moving]}
 - {name: u8_stop_moving_on, label: u8, description: 'e-stop: halt, drives off', inputs: [arm_moving, drives_enabled], outputs: [arm_idle, drives_disabled]}
 - {name: u8_stop_idle_on, label: u8, description: 'e-stop at rest: drives off', inputs: [arm_idle, drives_enabled], outputs: [arm_idle, drives_disabled]}
 - {name: u8_stop_moving_off, label: u8, description: 'e-stop while moving with drives off', inputs: [arm_moving, drives_disabled], outputs: [arm_idle, drives_disabled]}

@@ -78,28 +78,43 @@ def net_signals(net, estop_place: str) -> dict:
     >>> r["emergency"], r["release"], r["hold"], r["confirm"], r["pause"]
     ('u8', 'u9', 'X9', 'u1', 'u10')
     """
-    def single(t):
-        return len(t.inputs) == 1 and t.inputs[0][1] == 1 and len(t.outputs) == 1
+    # the states: the places with an action; the others (the feeding net's from_X*) are
+    # memories, read through the transitions' arcs but no state of their own
+    states = {p.name for p in net.places if p.action is not None} or set(net.place_names)
+    states.add(estop_place)
 
-    others = [p for p in net.place_names if p != estop_place]
+    def ins(t):
+        return [(p, w) for p, w in t.inputs if p in states]
+
+    def outs(t):
+        return [(p, w) for p, w in t.outputs if p in states]
+
+    def single(t):
+        return len(ins(t)) == 1 and ins(t)[0][1] == 1 and len(outs(t)) == 1
+
+    others = [p for p in net.place_names if p != estop_place and p in states]
     into = {}
     for t in net.transitions:
-        if single(t) and t.outputs[0][0] == estop_place:
-            into.setdefault(t.label, set()).add(t.inputs[0][0])
+        if single(t) and outs(t)[0][0] == estop_place:
+            into.setdefault(t.label, set()).add(ins(t)[0][0])
     ems = [lab for lab, src in into.items() if lab is not None and set(others) <= src]
     em = ems[0] if len(ems) == 1 else None
     out = {"emergency": em, "estop": estop_place, "release": None, "hold": None,
            "confirm": None, "pause": None}
-    rel = {(t.label, t.outputs[0][0]) for t in net.transitions
-           if single(t) and t.inputs[0][0] == estop_place and t.label != em}
+    released = [t for t in net.transitions
+                if single(t) and ins(t)[0][0] == estop_place and t.label != em]
+    rel = {(t.label, outs(t)[0][0]) for t in released}
     if len(rel) == 1:
         out["release"], out["hold"] = next(iter(rel))
         hold = out["hold"]
+        # what the release leaves marked (the hold place and its memory): the confirmation
+        # is the label out of the hold place that those tokens enable
+        after = {p for t in released for p, _ in t.outputs}
         conf = {t.label for t in net.transitions
-                if single(t) and t.inputs[0][0] == hold and t.label not in (em, out["release"])
-                and t.outputs[0][0] != hold}
+                if single(t) and ins(t)[0][0] == hold and t.label not in (em, out["release"])
+                and outs(t)[0][0] != hold and {p for p, _ in t.inputs} <= after}
         pause = {t.label for t in net.transitions
-                 if single(t) and t.outputs[0][0] == hold and t.inputs[0][0] not in (hold, estop_place)
+                 if single(t) and outs(t)[0][0] == hold and ins(t)[0][0] not in (hold, estop_place)
                  and t.label != em}
         out["confirm"] = next(iter(conf)) if len(conf) == 1 else None
         out["pause"] = next(iter(pause)) if len(pause) == 1 else None
@@ -175,7 +190,9 @@ def check_supervisor_file(net, config, params, limits, source=None, net_file=Non
                  excerpt(limits.estop_place))
         reached = {t.inputs[0][0] for t in net.transitions_labelled(em)
                    if len(t.inputs) == 1 and (limits.estop_place, 1) in t.outputs}
-        missing = [p for p in net.place_names if p != limits.estop_place and p not in reached]
+        acting = {p.name for p in net.places if p.action is not None} or set(net.place_names)
+        missing = [p for p in net.place_names
+                   if p != limits.estop_place and p not in reached and p in acting]
         raise DataFileError(nf, f"signal {em}", f"a transition {em} to the e-stop place "
                             f"{limits.estop_place} from every other place (P2: the e-stop "
                             "always available)", "none from " + ", ".join(missing))

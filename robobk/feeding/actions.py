@@ -132,6 +132,7 @@ class Meal:
     faces_lost: int = 0                   # approaches paused because the face was lost
     placement: object = None              # the last robobk.vision.triangulate.Placement
     ended: bool = False                   # the person said "done eating": no more bites
+    interrupted: tuple | None = None      # (place, moves left): the step a pause left
 
     def new_meal(self) -> None:
         """Begin the meal again (the page's Start meal after a finished one): no bite yet."""
@@ -202,12 +203,24 @@ def _q(ctx):
     return np.array(ctx.plant.joint_state().q, dtype=float)
 
 
+def resumed(ctx) -> bool:
+    """Whether the place was entered by a resume: a transition out of the hold place (the
+    place bound to ``hold_for_confirmation``, X9) back to this place, which the net enables
+    only for the place the pause came from (its memory ``from_X*``)."""
+    sup = ctx.supervisor
+    if ctx.via is None:
+        return False
+    holds = {p for p, a in sup.bindings.items() if a == "hold_for_confirmation"}
+    return any(p in holds for p, _ in sup.net.transition(ctx.via).inputs)
+
+
 class _Moves(Action):
     """Run a list of trajectory builders one after the other; ``done(ctx)`` at the end."""
 
     def __init__(self, meal: Meal):
         self.meal = meal
         self._mid = None
+        self._current = None
         self._queue = []
 
     def plan(self, ctx) -> list:
@@ -217,15 +230,28 @@ class _Moves(Action):
         pass
 
     def start(self, ctx):
-        self._queue = list(self.plan(ctx))
+        left = self.meal.interrupted
+        self.meal.interrupted = None
+        if left is not None and left[0] == ctx.place and resumed(ctx):
+            self._queue = list(self.resume_plan(ctx, left[1]))
+        else:
+            self._queue = list(self.plan(ctx))
         self._next(ctx)
+
+    def resume_plan(self, ctx, left: list) -> list:
+        """The moves that finish the step a pause interrupted, from where the arm stands:
+        the builders left (the interrupted one first, rebuilt from the arm's joints).  An
+        action whose moves are not builders of the arm's joints overrides this."""
+        return left
 
     def _next(self, ctx):
         if not self._queue:
             self._mid = None
+            self._current = None
             self.done(ctx)
             return
         build = self._queue.pop(0)
+        self._current = build
         traj = build(_q(ctx)) if callable(build) else build
         self._mid = ctx.plant.move(traj, tag=f"{ctx.place}:{ctx.action_name}")
 
@@ -238,6 +264,9 @@ class _Moves(Action):
             self._mid = None
 
     def cancel(self, ctx):
+        # what is left of the step, for a Resume that comes back to this place (start)
+        left = ([self._current] if self._mid is not None and self._current is not None else [])
+        self.meal.interrupted = (ctx.place, left + list(self._queue))
         if self._mid is not None:
             ctx.plant.stop()
             self._mid = None
@@ -317,6 +346,9 @@ class MoveToBowl(_Moves):
 
 
 class Scoop(_Moves):
+    _tries = 0
+    _weigh = None
+
     def plan(self, ctx):
         self._tries = 0
         self._weigh = None
@@ -326,16 +358,20 @@ class Scoop(_Moves):
         meal = self.meal
         p = meal.params
 
+        goal_q = []                     # fixed at the first build: a resumed drag ends there too
+
         def drag(q):
-            pos = spoon_position(q, meal.arm)
-            rp = meal.poses["ready_to_pick"]
-            goal = spoon_position(rp, meal.arm)
-            d = goal[:2] - pos[:2]
-            n = np.linalg.norm(d)
-            step = d / n * p.scoop_drag_mm / 1000.0 if n > 1e-6 else np.zeros(2)
-            target = np.array([pos[0] + step[0], pos[1] + step[1], pos[2] + p.scoop_lift_mm / 1000.0])
-            q1 = inverse(target, 0.0, meal.scenario.feeding.elbow, meal.arm)
-            return trapezoid(q, q1, meal.arm, meal.scale * 0.5)
+            if not goal_q:
+                pos = spoon_position(q, meal.arm)
+                rp = meal.poses["ready_to_pick"]
+                goal = spoon_position(rp, meal.arm)
+                d = goal[:2] - pos[:2]
+                n = np.linalg.norm(d)
+                step = d / n * p.scoop_drag_mm / 1000.0 if n > 1e-6 else np.zeros(2)
+                target = np.array([pos[0] + step[0], pos[1] + step[1],
+                                   pos[2] + p.scoop_lift_mm / 1000.0])
+                goal_q.append(inverse(target, 0.0, meal.scenario.feeding.elbow, meal.arm))
+            return trapezoid(q, goal_q[0], meal.arm, meal.scale * 0.5)
 
         return [drag, self.to_pose("ready_to_pick")]
 
@@ -379,6 +415,9 @@ class Scoop(_Moves):
 
 class SearchFace(_Moves):
     """The seed's sweep while no face is seen, its IBVS once one is (:class:`robobk.vision.servo.IBVS`)."""
+
+    def resume_plan(self, ctx, left):
+        return self.plan(ctx)           # the search starts again: the face may have moved
 
     def plan(self, ctx):
         from ..vision.servo import FaceSearch
@@ -539,6 +578,22 @@ class ApproachMouth(_Moves):
         self._misses, self._next_t, self._lost = 0, 0.0, False
         return [lambda q: meal.govern(trapezoid(q, q_start, meal.arm, meal.scale), everywhere=True),
                 meal.govern(line, everywhere=True)]
+
+    def resume_plan(self, ctx, left):
+        """Paused before the line: to its start, then the line; on the line (a trajectory
+        from the line's start): the rest of it, from where the spoon stands."""
+        self._misses, self._next_t, self._lost = 0, 0.0, False
+        if len(left) != 1 or callable(left[0]):
+            return left
+        meal = self.meal
+        f = meal.scenario.feeding
+        feed = _feed_points(meal)[1]
+        pos = spoon_position(_q(ctx), meal.arm)
+        if np.linalg.norm(feed - pos) < 1e-4:
+            return []
+        line = cartesian_line(pos, feed, math.radians(f.pitch_deg), f.elbow, meal.arm, meal.scale,
+                              v_lin=f.linear_speed_mm_s / 1000.0, a_lin=f.linear_accel_mm_s2 / 1000.0)
+        return [meal.govern(line, everywhere=True)]
 
     def tick(self, ctx):
         """Watch the face while the camera should see it; lost → stop and pause (u10)."""

@@ -415,7 +415,7 @@ def _answer(session, rec: dict) -> dict:
     """The supervisor's record as the API's answer."""
     ev = rec.get("event") or {}
     out = {"signal": ev.get("signal"), "source": ev.get("source"), "marking": rec.get("marking"),
-           "place": session.net.format_marking(session.net.marking(rec["marking"]))
+           "place": session.sup.place_of(rec["marking"])
            if rec.get("marking") else None}
     if rec.get("kind") == "fire":
         out.update(outcome="fired", transition=rec.get("transition"))

@@ -37,6 +37,9 @@ from .control import ControlSeat, HeartbeatWatch
 
 __all__ = ["PanelSession", "place_words"]
 
+#: the feeding net's signal for "Move away from the mouth" (X5, X6 -> X7, no bite counted)
+MOVE_AWAY = "move_away"
+
 RESULTS_KEPT = 512
 
 
@@ -331,7 +334,8 @@ class PanelSession:
             if action in ("hold_for_bite", "hold_for_bite_mouth"):
                 outs = [t for t in self.net.transitions
                         if [p for p, _ in t.inputs] == [place] and t.signal != self.sup.config.emergency_label
-                        and t.signal != self.config.heartbeat.signal]
+                        and t.signal != self.config.heartbeat.signal
+                        and t.signal != MOVE_AWAY]          # backing off is no bite
                 if len(outs) == 1:
                     self._bite_transitions = {outs[0].name}
                     return place, outs[0].signal

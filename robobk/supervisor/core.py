@@ -16,7 +16,8 @@ also calls ``plant.estop()`` directly, whatever the bound action does.
 After every firing the marking is checked against the net's P-invariants; a
 marking off an invariant makes the supervisor force the emergency marking
 (the common output of the emergency transitions), stop the plant and refuse
-every further event.  So does an emergency event the marking does not enable
+every further event (the emergency marking: the output most ``u8`` transitions share).
+So does an emergency event the marking does not enable
 anywhere but in the emergency marking itself (a net missing a ``u8`` arc): the
 robot is stopped whatever the net says.
 
@@ -75,10 +76,13 @@ class Action:
 class ActionContext:
     """An action's handle on the world: the plant, the clock and ``emit``."""
 
-    def __init__(self, supervisor: "Supervisor", place: str, action_name: str):
+    def __init__(self, supervisor: "Supervisor", place: str, action_name: str,
+                 via: str | None = None):
         self.supervisor = supervisor
         self.place = place
         self.action_name = action_name
+        #: the transition whose firing entered the place (None: the initial marking)
+        self.via = via
         self.entered_at = supervisor.now()
         self.active = True
         self.state: dict = {}
@@ -167,17 +171,26 @@ class Supervisor:
         for i, t in enumerate(net.transitions):
             self._by_label.setdefault(t.signal, []).append((t.name, t.signal, i))
         em = self._by_label.get(self.config.emergency_label, [])
-        targets = {self._rule.outputs[rec[2]] for rec in em}
+        outs = [self._rule.outputs[rec[2]] for rec in em]
+        # the stop's marking: the output the emergency transitions share -- all of them, or
+        # more than half (the feeding net's u8 out of the hold place X9 keeps X9's memory of
+        # the pause, which the others' from_X8 stands for when nothing is to be remembered)
+        best = max(set(outs), key=outs.count) if outs else None
         self.emergency_marking = None
-        if len(targets) == 1 and em:
+        if best is not None and 2 * outs.count(best) > len(outs):
             m = [0] * len(net.places)
-            for i, w in next(iter(targets)):
+            for i, w in best:
                 m[i] += w
             self.emergency_marking = tuple(m)
 
     def _bind(self, actions):
         self.bindings: dict[str, str | None] = {}
         self._factories: dict[str, Callable[[], Action]] = {}
+        named = [p.name for p in self.net.places if self.config.bindings.get(p.name, p.action)]
+        # memories: the places without an action, where others have one (see ``place``)
+        self._memory = frozenset(i for i, p in enumerate(self.net.places)
+                                 if named and p.name not in named)
+        self._via = None
         for p in self.net.places:
             name = self.config.bindings.get(p.name, p.action)
             if name is None:
@@ -208,8 +221,21 @@ class Supervisor:
 
     @property
     def place(self) -> str:
-        """The marked place(s), as ``"X3"`` or ``"a + b"``."""
-        return self.net.format_marking(self.marking)
+        """The marked place(s), as ``"X3"`` or ``"a + b"``.  A place with no action (in the
+        net or the configuration's bindings) is a memory, such as the feeding net's
+        ``from_X5`` (where the hold place was entered from): it is left out while a place
+        with an action is marked, so ``"X9"`` is the state whatever it remembers."""
+        return self.place_of(self.marking)
+
+    def place_of(self, m) -> str:
+        """:attr:`place` for the marking ``m`` (a tuple, or a dict as in the log's records)."""
+        if isinstance(m, Mapping):
+            m = self.net.marking(m)
+        if self._memory and any(k for i, k in enumerate(m) if i in self._memory):
+            kept = [0 if i in self._memory else k for i, k in enumerate(m)]
+            if any(kept):
+                return self.net.format_marking(kept)
+        return self.net.format_marking(m)
 
     def add_listener(self, fn: Callable[[str, dict], None]) -> None:
         """Call ``fn(kind, record)`` after each firing, rejection or forced marking."""
@@ -276,7 +302,9 @@ class Supervisor:
         self.fired.append(name)
         if signal == self.config.emergency_label and self.plant is not None:
             self.plant.estop()
+        self._via = name
         self._transition_actions(old, new)
+        self._via = None
         rec = self.log.write("fire", self.now(), event=evd, transition=name,
                              marking=self.marking_dict(), plant=self.snapshot())
         for fn in self._listeners:
@@ -344,7 +372,7 @@ class Supervisor:
         factory = self._factories.get(place)
         if factory is None or self.plant is None:
             return
-        ctx = ActionContext(self, place, self.bindings[place])
+        ctx = ActionContext(self, place, self.bindings[place], via=self._via)
         action = factory()
         self._active[place] = (action, ctx)
         self._call(place, action.start, ctx)

@@ -63,5 +63,5 @@ def test_the_compiled_engine_does_load_numba():
     # plain search's threshold gets: tests/petri/test_quick.py) shows up in sys.modules
     r = probe("check", "--engine", "compiled", str(FEEDING))
     assert r["code"] == 0
-    assert "reachable markings: 11" in r["out"]
+    assert "reachable markings: 23" in r["out"]
     assert "numba" in r["heavy"] and "numpy" in r["heavy"]

@@ -51,8 +51,13 @@ def drive(sup, *signals):
 
 # ---------------------------------------------------------------- invariants
 
+#: the feeding net's P-invariants: one token over X0-X10; X8 and X9 each with one memory
+#: (from_X1 ... from_X6: where the pause came from; from_X8: the stop)
+FEEDING_INVARIANTS = [tuple([1] * 11 + [0] * 7), tuple([0] * 8 + [1, 1, 0] + [-1] * 7)]
+
+
 def test_feeding_net_has_the_one_token_invariant(feeding_net):
-    assert p_invariant_basis(feeding_net) == [tuple([1] * 11)]
+    assert p_invariant_basis(feeding_net) == FEEDING_INVARIANTS
 
 
 def test_invariant_basis_of_two_independent_cycles():
@@ -347,7 +352,7 @@ def test_the_jsonl_log_records_every_event_with_both_clocks(feeding_net, tmp_pat
     for r in handled:
         assert {"mono", "wall", "t", "marking", "plant"} <= set(r)
         assert r["plant"]["drives"] in (True, False)
-    assert recs[0]["net_sha256"] and recs[0]["invariants"] == [[1] * 11]
+    assert recs[0]["net_sha256"] and recs[0]["invariants"] == [list(y) for y in FEEDING_INVARIANTS]
     assert [r["seq"] for r in recs] == list(range(1, len(recs) + 1))
 
 

@@ -33,11 +33,13 @@ def mutants():
         # the token leaves X0-X10 for a new place on the way back from "no objects"
         "P1": _edit(base, redirect={"u7_X10_X1": {"X11": 1}}, places=["X11"],
                     add=[Transition("u12_X11_X1", label="u12", inputs=["X11"], outputs=["X1"]),
-                         Transition("u8_X11_X8", label="u8", inputs=["X11"], outputs=["X8"])]),
+                         Transition("u8_X11_X8", label="u8", inputs=["X11"],
+                                    outputs=["X8", "from_X8"])]),
         # no emergency stop while approaching the face
         "P2": _edit(base, drop=["u8_X5_X8"]),
         # the start button restarts the food search straight from the e-stop
-        "P3": _edit(base, add=[Transition("u1_X8_X1", label="u1", inputs=["X8"], outputs=["X1"])]),
+        "P3": _edit(base, add=[Transition("u1_X8_X1", label="u1", inputs=["X8", "from_X8"],
+                                          outputs=["X1"])]),
         # nobody can confirm: X9 never returns home
         "P4": _edit(base, drop=["u1_X9_X0"]),
         # a face found while still searching for food
@@ -79,7 +81,8 @@ def test_mutant_fails_exactly_its_property(pid):
         return
     assert trace, "a failed property must come with a trace"
     marks = fire_sequence(net, trace)  # the trace replays on the mutant
-    last = net.marking_dict(marks[-1])
+    # the state places (a from_X* place remembers where X9 was entered from)
+    last = {p: k for p, k in net.marking_dict(marks[-1]).items() if not p.startswith("from_")}
     if pid == "P1":
         assert last == {"X11": 1}
         assert row["structural_invariant"] is False

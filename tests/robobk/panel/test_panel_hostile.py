@@ -197,15 +197,15 @@ def test_the_meal_ends_after_its_bites_and_done_eating_ends_it_early(panel):
     st = s.state()
     assert st["bites_delivered"] == 0 and st["meal_finished"]
     assert done()[0] == 409                            # nothing to end in X0
-    # mid-meal: pause, then the confirmation home
+    # mid-meal: pause, then the end of the meal while paused (home)
     assert post("u1")[0] == 200
     assert s.state()["bites_delivered"] == 0
     assert done()[0] == 200
     _wait(s, "X0")
     logged = [json.loads(x) for x in Path(s.asm.log_path).read_text().splitlines()]
     trail = [r["transition"] for r in logged if r["kind"] == "fire"]
-    assert trail[-2:] in (["u10_X1_X9", "u1_X9_X0"], ["u10_X2_X9", "u1_X9_X0"],
-                          ["u10_X3_X9", "u1_X9_X0"]), trail[-4:]
+    assert trail[-2:] in ([f"u10_{p}_X9", f"u10_X9_X0_from_{p}"] for p in ("X1", "X2", "X3")), \
+        trail[-4:]
     assert trail.count("u6_X6_X7") == 2 and trail.count("u10_X7_X0") == 2
 
 

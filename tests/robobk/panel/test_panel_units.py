@@ -162,14 +162,17 @@ def test_the_shields_hold_and_resume_inputs_pause_and_confirm_through_the_net():
         assert s.wait_for(lambda st: st["place"] == "X3", 60.0)
         asm.plant.inject("hold_pressed", source="pin")          # A1, as SerialPlant reports it
         assert s.wait_for(lambda st: st["place"] == "X9" and not st["moving"], 30.0)
-        asm.plant.inject("resume_pressed", source="pin")        # A2
-        assert s.wait_for(lambda st: st["place"] == "X0", 30.0)
+        asm.plant.inject("resume_pressed", source="pin")        # A2: the scoop goes on
+        assert s.wait_for(lambda st: st["place"] == "X4", 30.0)
     finally:
         s.shutdown()
     fires = [(r["transition"], r["event"]["source"]) for r in asm.supervisor.log.records
              if r["kind"] == "fire"]
     assert ("u10_X3_X9", "plant:hold_pressed") in fires
-    assert ("u1_X9_X0", "plant:resume_pressed") in fires
+    assert ("u1_X9_X3", "plant:resume_pressed") in fires
+    # from the pause on: the scoop resumed and confirmed, never home
+    trail = [t for t, _ in fires]
+    assert trail[trail.index("u10_X3_X9"):][:3] == ["u10_X3_X9", "u1_X9_X3", "u3_X3_X4"]
 
 
 def test_the_persons_eye_spacing_scales_the_distance_the_camera_estimates():
