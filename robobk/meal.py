@@ -107,12 +107,14 @@ def check_stand_off(scenario, limits, reach_m: float, source=None,
 
 
 def plan_meal(bites: int, scenario=None, net_path=None, supervisor_path=None, *,
-              firmware: bool = False, timeout_scale: float = 1.0) -> MealPlan:
+              firmware: bool = False, timeout_scale: float = 1.0, profile=None) -> MealPlan:
     """Load a meal's data files and run every pre-run check (see the module notes).
 
     ``firmware`` marks a meal on the firmware (the same governor as in simulation: the
     firmware's look-ahead planner runs a governed move as one profile under it);
-    ``timeout_scale`` stretches every place timeout.
+    ``timeout_scale`` stretches every place timeout; ``profile`` (a
+    :class:`robobk.profiles.Profile`) sets the person's stand-off, approach speed and speed
+    scale in the scenario before every check below runs on it.
 
     Raises
     ------
@@ -135,13 +137,19 @@ def plan_meal(bites: int, scenario=None, net_path=None, supervisor_path=None, *,
         config = _scaled_timeouts(net, config, timeout_scale)
     params = load_feeding_params(supervisor_path)
     limits = load_safety_limits(supervisor_path)
+    if profile is not None:
+        from .profiles.store import apply_to_scenario
+
+        sc = apply_to_scenario(profile, sc, params)
     check_supervisor_file(net, config, params, limits, supervisor_path, net_file)
     from .kinematics.arm import load_arm
 
     arm = load_arm(sc.path("arm"))
     check_feeding_geometry(sc, params, limits, arm, scenario, supervisor_path)
     reach = check_spoon_geometry(sc, limits, arm, scenario)
-    check_stand_off(sc, limits, reach, scenario, params.placement_error_mm)
+    check_stand_off(sc, limits, reach, (profile.source if profile is not None
+                                        and profile.stand_off_mm is not None else scenario),
+                    params.placement_error_mm)
     from .config.bundle import verify_bundle
 
     verify_bundle(net, config, limits, net_file=net_file, supervisor_file=supervisor_path)

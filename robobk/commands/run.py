@@ -30,6 +30,7 @@ import sys
 import time
 
 from ..argtypes import integer, number
+from ..profiles.cli import add_profile_options, load_profile, record_meal
 
 
 def register(subparsers) -> None:
@@ -39,7 +40,8 @@ def register(subparsers) -> None:
     p.add_argument("--port", required=True,
                    help="serial port or pyserial URL (/dev/ttyACM0, socket://host:port), "
                         "or 'sim' for the firmware in simavr")
-    p.add_argument("--bites", type=integer(0, 1000), default=1, help="bites to deliver (default 1)")
+    p.add_argument("--bites", type=integer(0, 1000), default=None,
+                   help="bites to deliver (default the profile's, else 1)")
     p.add_argument("--hardware", metavar="FILE", default=None,
                    help="the hardware file robobk doctor wrote (required on a real port: the "
                         "home positions it measured; firmware/hardware.example.yaml)")
@@ -69,6 +71,7 @@ def register(subparsers) -> None:
                         "runs/run-<time>; a directory with a run's results is refused)")
     p.add_argument("--log", metavar="FILE", default=None,
                    help="write the JSONL log here instead of DIR/log.jsonl")
+    add_profile_options(p)
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.add_argument("--quiet", action="store_true",
                    help="no progress lines (each state change and bite, on stderr)")
@@ -163,6 +166,9 @@ def run(args) -> int:
     from ..sim.person import load_person
     from ..supervisor import JsonlLog
 
+    profile, store = load_profile(args)
+    if args.bites is None:
+        args.bites = profile.bites if profile is not None and profile.bites is not None else 1
     if args.bites < 1:
         raise RobobkError(f"--bites: expected a positive integer, found {args.bites}")
     if not (math.isfinite(args.timeout_scale) and args.timeout_scale > 0):
@@ -171,7 +177,7 @@ def run(args) -> int:
         raise RobobkError(f"--max-time: expected a positive number of seconds, found {args.max_time}")
     # every file is read and every pre-run check passes before a port is opened
     plan = plan_meal(args.bites, args.scenario, None, args.config, firmware=True,
-                     timeout_scale=args.timeout_scale)
+                     timeout_scale=args.timeout_scale, profile=profile)
     poses, sc = plan.poses, plan.scenario
     out, log_path = _out_dir(args)
     # a real arm homes to what doctor measured and stored, never to defaults: the file is
@@ -232,6 +238,8 @@ def run(args) -> int:
             from ..vision.pipeline import Vision
             perception = CameraPerception(Vision(camera_model, vparams, arm),
                                           bowl_W=getattr(twin, "bowl_W", None), arm=arm)
+            if profile is not None and profile.eye_distance_mm is not None:
+                perception.vision.set_eye_distance(profile.eye_distance_mm / 1000.0)
         # every file and option has been read and checked: now the port is opened
         if say is not None:
             say(f"robobk run: opening {args.port}, homing every joint (up to "
@@ -259,7 +267,7 @@ def run(args) -> int:
             recorder.bind(log, sup.now())
         until = meal_ended(plant, 2.0)
         limit = run_limit(args)
-        wall0 = time.monotonic()
+        wall0, started = time.monotonic(), time.time()
         sup.post("u1", source="user", data={"note": f"robobk run --port {args.port}"})
         if say is not None:
             say(f"homed; the meal starts ({args.bites} bite{'s' if args.bites > 1 else ''}, "
@@ -272,6 +280,7 @@ def run(args) -> int:
         if recorder is not None:
             recorder.finish(sup.now())
         sup.close()
+        record_meal(store, profile, sup, meal, "run", started, log_path)
         summary = {
             "port": args.port, "finished": bool(finished), "final_place": sup.place,
             "bites_requested": args.bites, "bites_delivered": meal.bites_delivered,

@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 from ..argtypes import integer
+from ..profiles.cli import add_profile_options, load_profile
 
 #: the same bound as ``robobk simulate --bites`` and ``robobk run --bites``
 MAX_BITES = 1000
@@ -44,8 +45,9 @@ def register(subparsers) -> None:
                    help="scenario file (default models/scenario.yaml)")
     p.add_argument("--person", metavar="SCRIPT", default=None,
                    help="the simulated person's script (a file or a name such as pause)")
-    p.add_argument("--bites", type=integer(), default=3,
-                   help="bites in the meal (default 3; at most the panel's settings.max_bites)")
+    p.add_argument("--bites", type=integer(), default=None,
+                   help="bites in the meal (default the profile's, else 3; at most the panel's "
+                        "settings.max_bites)")
     p.add_argument("--plant", choices=("drake", "ideal"), default="drake",
                    help="with --sim: the Drake arm (default) or the ideal plant (perfect "
                         "steppers, no world: fast runs)")
@@ -62,6 +64,7 @@ def register(subparsers) -> None:
                         "port: the home positions it measured; firmware/hardware.example.yaml)")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write log.jsonl here (default runs/serve-<time>)")
+    add_profile_options(p)
     p.set_defaults(func=run)
 
 
@@ -97,6 +100,13 @@ def run(args) -> int:
     from ..panel.security import Guard, new_token
     from ..panel.session import PanelSession
 
+    profile, store = load_profile(args)         # checked as it is read: before anything else
+    if store is not None:
+        store.close()
+    if args.bites is None:
+        args.bites = profile.bites if profile is not None and profile.bites is not None else 3
+    if profile is not None and profile.mouth_open and not args.mouth_open:
+        args.mouth_open = True
     if not 1 <= args.bites <= MAX_BITES:
         raise RobobkError(f"--bites: expected an integer within 1..{MAX_BITES}, found {args.bites}")
     if not (math.isfinite(args.time_scale) and 0 < args.time_scale <= 1000):
@@ -113,6 +123,10 @@ def run(args) -> int:
     log_path = out / "log.jsonl"
     JsonlLog.check_path(log_path)
     panel = load_panel_config(args.panel, net=load_net(NET_FILE))
+    if profile is not None:
+        from ..profiles.store import panel_config_for
+
+        panel = panel_config_for(profile, panel)
     if args.bites > panel.settings.max_bites:
         raise RobobkError(f"--bites: expected at most the panel's settings.max_bites "
                           f"({panel.settings.max_bites}, the bowl's portions), found {args.bites}")
@@ -140,7 +154,7 @@ def run(args) -> int:
         asm = assemble(plant=plant, bites=args.bites, port=args.port, scenario=args.scenario,
                        person=args.person, log_path=log_path, camera=not args.no_camera,
                        mouth_open=args.mouth_open, hardware=args.hardware, panel=panel,
-                       camera_source=camera)
+                       camera_source=camera, profile=profile)
         return asm
 
     try:           # the plant is built, stepped and rendered in the loop's own thread
@@ -152,6 +166,10 @@ def run(args) -> int:
             camera.close()
         raise
     asm = session.asm
+    from ..profiles.panel import PanelProfiles
+    from ..profiles.store import default_db
+
+    session.profiles = PanelProfiles(session, args.profiles or default_db(), profile)
     from ..panel.gate import Gate, gated_h11
 
     gate = Gate(panel.connections)
@@ -185,6 +203,7 @@ def run(args) -> int:
         pass
     finally:
         summary = session.shutdown("robobk serve was stopped")
+        session.profiles.record()           # a meal the stop ended goes to the history too
         sock.close()
     print(f"robobk serve: meal ended in {summary['final_place']}, drives "
           f"{'on' if summary['drives_enabled'] else 'off'}, {summary['bites_delivered']} bites, "

@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 from ..argtypes import SEED_MAX, integer, number
+from ..profiles.cli import add_profile_options, load_profile, record_meal
 
 __all__ = ["register", "run"]
 
@@ -22,7 +23,8 @@ def register(subparsers) -> None:
         "simulate", help="run a simulated meal (supervisor + Drake plant + simulated person)",
         description="Run the feeding net's supervisor against the Drake-simulated arm and a "
                     "scripted person; print a summary, write the JSONL log and an HTML report.")
-    p.add_argument("--bites", type=integer(0, 1000), default=3, help="bites to deliver (default 3)")
+    p.add_argument("--bites", type=integer(0, 1000), default=None,
+                   help="bites to deliver (default the profile's, else 3)")
     p.add_argument("--scenario", metavar="FILE", default=None,
                    help="scenario file (default models/scenario.yaml)")
     p.add_argument("--person", metavar="SCRIPT", default=None,
@@ -52,6 +54,7 @@ def register(subparsers) -> None:
                         "(default runs/simulate-<time>)")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress display")
+    add_profile_options(p)
     p.set_defaults(func=run)
 
 
@@ -79,6 +82,11 @@ def run(args) -> int:
     from ..errors import RobobkError
     from ..sim.runner import run_meal
 
+    profile, store = load_profile(args)
+    if args.bites is None:
+        args.bites = profile.bites if profile is not None and profile.bites is not None else 3
+    if profile is not None and profile.mouth_open is not None and not args.mouth_open:
+        args.mouth_open = profile.mouth_open
     if args.bites < 0:
         raise RobobkError(f"--bites: expected a number of bites >= 0, found {args.bites}")
     if args.max_time is not None and not args.max_time > 0:
@@ -103,10 +111,12 @@ def run(args) -> int:
         meshcat = Meshcat()
         print(f"meshcat: {meshcat.web_url()}", file=sys.stderr, flush=True)
     progress = None if (args.quiet or args.json) else _progress(sys.stderr)
+    started = time.time()
     result = run_meal(bites=args.bites, scenario=args.scenario, person=args.person, seed=args.seed,
                       camera=args.camera, meshcat=meshcat, log_path=log_path,
                       net_path=args.net, supervisor_path=args.config, max_sim_s=args.max_time,
-                      progress=progress, mouth_open=args.mouth_open)
+                      progress=progress, mouth_open=args.mouth_open, profile=profile)
+    record_meal(store, profile, result.supervisor, result.meal, "simulate", started, log_path)
     if progress is not None and sys.stderr.isatty():
         sys.stderr.write("\n")
     s = dict(result.summary)

@@ -12,6 +12,7 @@
 ``GET /api/config``        the controls, single-switch timings, heartbeat period
 ``GET /api/net.svg``       the net drawn from the net file
 ``GET /api/camera.jpg``    the latest camera frame with the detections drawn
+``GET|POST /api/profile``  the person chosen, their settings and meals (robobk.profiles.panel)
 ``WS /ws?client=ID``       state on every change (``&beat=1``: a heartbeat-only socket)
 =========================  ===============================================================
 
@@ -51,6 +52,7 @@ from .control import HEARTBEAT_S
 from .netview import net_svg
 from .security import Guard, GuardMiddleware
 from .settings import apply_settings, current_settings, envelope
+from ..profiles.panel import profile_routes
 
 __all__ = ["create_app"]
 
@@ -402,6 +404,7 @@ def create_app(session, guard: Guard | None = None, gate=None) -> Starlette:
         Route("/api/meal", meal, methods=["POST"]),
         Route("/api/heartbeat", heartbeat, methods=["POST"]),
         Route("/api/net.svg", net_drawing), Route("/api/camera.jpg", camera),
+        *profile_routes(session, _json_body, _seat_refusal, seat, _client, client_label),
         WebSocketRoute("/ws", ws),
         Mount("/static", StaticFiles(directory=static), name="static"),
     ]

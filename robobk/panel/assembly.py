@@ -56,14 +56,15 @@ class PanelAssembly:
 def assemble(plant: str = "drake", bites: int = 3, port: str | None = None, scenario=None,
              person=None, log_path=None, camera: bool = True, mouth_open: bool = False,
              hardware=None, meta: dict | None = None, panel=None,
-             camera_source=None) -> PanelAssembly:
+             camera_source=None, profile=None) -> PanelAssembly:
     """Plan the meal, build the plant and bind them; see the module notes.
 
     ``panel`` is the panel's configuration (``models/panel.yaml`` by default).  With the
     camera on, the feeding actions see through vision's detectors on pixels (as in
     ``simulate`` and ``run``); the ideal plant renders nothing, so the simulated sensor
     stands in.  ``camera_source`` (a vision source): on the firmware the actions see it
-    instead of the twin's camera; on a simulated arm the page shows it.
+    instead of the twin's camera; on a simulated arm the page shows it.  ``profile``: the
+    person's stand-off, speeds and eye spacing (checked by ``plan_meal``).
 
     Raises
     ------
@@ -84,7 +85,7 @@ def assemble(plant: str = "drake", bites: int = 3, port: str | None = None, scen
         # a real arm acts on its own camera, never on the twin's view of an invented person
         raise RobobkError("--camera: a real arm acts on its own camera; expected --camera SRC "
                           "(an index, a device, a URL, a video or an image folder), found none")
-    plan = meals.plan_meal(bites, scenario, firmware=plant == "serial")
+    plan = meals.plan_meal(bites, scenario, firmware=plant == "serial", profile=profile)
     if panel is None:
         from .config import load_panel_config
         panel = load_panel_config(net=plan.net)
@@ -130,6 +131,8 @@ def assemble(plant: str = "drake", bites: int = 3, port: str | None = None, scen
                 p = ExternalCamera(p, camera_source, load_vision_params().stale_s)
         if camera or external:
             perception = CameraPerception(bowl_W=drake.bowl_W, arm=p.arm)
+            if profile is not None and profile.eye_distance_mm is not None:
+                perception.vision.set_eye_distance(profile.eye_distance_mm / 1000.0)
     if perception is None:
         # chosen, not defaulted: a simulated arm without a camera (or the ideal plant, which
         # renders nothing); a real arm has its camera (checked above)

@@ -44,7 +44,8 @@ from .vision_score import ScoredPerception
 def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: bool = True,
              meshcat=None, log_path=None, net_path=None, supervisor_path=None,
              max_sim_s: float | None = None, rest_s: float = 2.0, progress=None,
-             step_s: float | None = None, plant=None, mouth_open: bool = False) -> MealResult:
+             step_s: float | None = None, plant=None, mouth_open: bool = False,
+             profile=None) -> MealResult:
     """Run a simulated meal; see the module notes.
 
     Parameters
@@ -73,12 +74,15 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
     mouth_open : bool
         "Open your mouth for the next bite" (:mod:`robobk.feeding.mouth`): the approach
         starts when the person opens the mouth, the bite counts when it closes.
+    profile : robobk.profiles.Profile or None
+        The person's settings: the stand-off and speeds (checked by ``plan_meal``), the eye
+        spacing (on pixels only).  Bites and mouth-open are the caller's (``robobk simulate``).
     """
     from ..config.crosscheck import check_person_script
     from ..meal import assemble, meal_ended, outcome, plan_meal
     from ..plants.drake import DrakePlant, DrakePlantOptions
 
-    plan = plan_meal(bites, scenario, net_path, supervisor_path)
+    plan = plan_meal(bites, scenario, net_path, supervisor_path, profile=profile)
     gate = None
     if mouth_open:
         from ..feeding.mouth import load_mouth_params, mouth_actions, mouth_plan
@@ -103,6 +107,8 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
     else:
         from .perception import SimulatedPerception
         inner = SimulatedPerception()
+    if profile is not None and profile.eye_distance_mm is not None and camera:
+        inner.vision.set_eye_distance(profile.eye_distance_mm / 1000.0)   # the person's own
     perception = ScoredPerception(inner)
     log = JsonlLog(log_path) if log_path is not None else MemoryLog()
     sc = plan.scenario
@@ -111,7 +117,8 @@ def run_meal(bites: int = 3, scenario=None, person=None, seed: int = 0, camera: 
             "person": script.name,
             "person_file": None if person is None or isinstance(person, PersonScript) else str(person),
             "seed": seed, "camera": camera, "mouth_open": mouth_open, "net_file": plan.net_file,
-            "supervisor_file": plan.supervisor_file}
+            "supervisor_file": plan.supervisor_file,
+            "profile": None if profile is None else {"name": profile.name, **profile.settings()}}
     a = assemble(plan, plant, log, meta, perception=perception, actions=gate)
     sup, meal, timeline = a.supervisor, a.meal, a.trail
     recorder = TrajectoryRecorder(log, plant.monitor, sup.now())
