@@ -19,7 +19,7 @@ that composition from an *actual* configuration before it is checked:
 The properties are ``models/composed.properties.yaml`` (P1–P9) plus one made for the bound
 model, **P9e**: every pending fault reaches the e-stop place (``safety.estop_place``) on every
 path.  :func:`verify_bundle` checks it all before any motion (``plan_meal``: ``simulate``,
-``run``, ``serve`` and the campaign), in about 0.2 s for the shipped files (160
+``run``, ``serve`` and the campaign), in about 0.2 s for the shipped files (322
 markings), once per process for each bundle's content.
 
 Examples
@@ -162,7 +162,7 @@ _CACHE: dict = {}
 def _graph(model, max_states: int = 200_000):
     """The reachability graph of a small model, explored in plain Python.
 
-    ``petri.fast`` compiles its search for each net (seconds); for the bound model's 160
+    ``petri.fast`` compiles its search for each net (seconds); for the bound model's 322
     markings the plain breadth-first search of :func:`petri.statespace.explore` takes
     milliseconds.  The result has what :func:`petri.ctl.check` reads.
     """

@@ -32,6 +32,11 @@ action                       place   what it does, and the signal it offers
 ``wait_for_person``          X10     look at the bowl, then at the person; food left and the face
                                      back → ``u7``
 ===========================  ======  ===================================================
+
+A place entered by a resume (``u1`` out of X9: :func:`resumed`) finishes the step the pause
+left from the arm's current joints (``_Moves.resume_plan``): the moves left, the interrupted
+one rebuilt from where the arm stands; the approach draws its straight line again from where
+the spoon stands; the face search starts over.  ``move_away`` (X5, X6 → X7) is the retract.
 """
 
 from __future__ import annotations

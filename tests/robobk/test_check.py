@@ -68,8 +68,8 @@ def test_feeding_net_json(capsys):
     for key in ("places", "transitions", "states", "edges", "deadlocks", "bounded", "safe",
                 "dead_transitions"):
         assert key in d
-    assert d["places"] == 11
-    assert d["states"] == 11
+    assert d["places"] == 18            # X0-X10 and the memories from_X1..X6, from_X8
+    assert d["states"] == 23
     assert d["deadlocks"] == []
     assert d["bounded"] is True and d["safe"] is True
     assert d["dead_transitions"] == []
@@ -132,4 +132,4 @@ def test_export_round_trip(capsys, tmp_path):
         code, _, err = run(capsys, "export", str(src), str(tmp_path / f"f{suffix}"))
         assert code == 0, err
     code, out, _ = run(capsys, "check", str(tmp_path / "f.pnml"), "--json")
-    assert code == 0 and json.loads(out)["states"] == 11
+    assert code == 0 and json.loads(out)["states"] == 23

@@ -53,7 +53,7 @@ def test_profile_add_list_show_set_remove_round_trip(capsys, db):
     (["--bites", "0"], "within 1..1000"),
     (["--long-press-s", "5"], "at most 3"),
     (["--eye-distance-mm", "90"], "at most 80"),
-])
+], ids=["stand-off", "approach speed", "speed scale", "bites", "long press", "eye spacing"])
 def test_a_profile_outside_the_envelope_is_refused_and_nothing_is_stored(capsys, db, flags, words):
     cli(capsys, "profile", "add", "keep", "--db", db)          # the database exists
     code, out, err = cli(capsys, "profile", "add", "bob", *flags, "--db", db)
@@ -69,6 +69,19 @@ def _hand_edit(db, name, **cols):
         con.execute(f"UPDATE profiles SET {k} = ? WHERE name = ?", (v, name))
     con.commit()
     con.close()
+
+
+def test_a_hand_edited_value_is_refused_when_it_is_read(db):
+    from robobk.errors import DataFileError
+
+    ProfileStore(db).add(Profile("fay", bites=3, voice=True))
+    for col, bad, words in (("bites", 5000, "within 1..1000"), ("voice", 7, "true or false"),
+                            ("scan_s", "fast", "a number")):
+        _hand_edit(db, "fay", **{col: bad})
+        with pytest.raises(DataFileError, match=words) as e:
+            ProfileStore(db).get("fay")
+        assert f"column {col}" in str(e.value) and "profile 'fay'" in str(e.value)
+        _hand_edit(db, "fay", bites=3, voice=1, scan_s=None)
 
 
 def test_a_hand_edited_profile_outside_the_envelope_stops_simulate_and_run_before_motion(

@@ -59,7 +59,9 @@ def test_a_fault_at_any_moment_is_handled_safely(plant, kind, at, joint):
         assert stalls and 0 <= v["t"] - stalls[0] <= REACTION_S, s["violations"]
     for t in r.supervisor.fired:
         if t.startswith("u8_"):
-            assert r.supervisor.net.transition(t).outputs == (("X8", 1),)
+            # the stop (the from_X* places only remember where the hold place was entered from)
+            outs = r.supervisor.net.transition(t).outputs
+            assert [p for p, _ in outs if not p.startswith("from_")] == ["X8"], outs
     if kind == "press_estop":
         # the net has a u8 arc from every place: whatever the place, the stop latches
         rec, where = handled(r, "plant:estop_pressed")

@@ -29,7 +29,9 @@ def test_a_vanished_client_pauses_the_arm_near_the_face(at_s):
     pauses = [x for x in records if x["kind"] == "fire"
               and x["event"]["source"] == "panel:heartbeat"]
     assert len(pauses) == 1 and pauses[0]["event"]["signal"] == hb.signal
-    assert pauses[0]["marking"] == {"X9": 1}
+    # X9, remembering the place the pause came from (where Resume goes on)
+    (memory,) = [k for k in pauses[0]["marking"] if k != "X9"]
+    assert pauses[0]["marking"] == {"X9": 1, memory: 1} and memory in {f"from_X{i}" for i in range(1, 7)}
     # it came once the client had been silent past the timeout (its last beat at most one
     # heartbeat period before it vanished), and not before
     silent, t = pauses[0]["event"]["data"]["silent_s"], pauses[0]["t"]

@@ -17,16 +17,20 @@ def test_feeding_net_verifies_and_writes_reports(tmp_path, capsys):
     out = tmp_path / "rep"
     assert main(["verify", FEED, "--out", str(out), "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
-    assert rep["states"] == 11
+    assert rep["states"] == 23            # 11 states; X8 and X9 with each memory (from_X*)
     assert [p["id"] for p in rep["properties"]] == [f"P{i}" for i in range(1, 8)] + \
         [f"T{i}" for i in range(1, 7)]
     assert all(p["holds"] and isinstance(p["trace"], list) for p in rep["properties"])
     for p in rep["properties"]:
         assert set(p) >= {"id", "text", "holds", "trace"}
-    assert rep["structural"]["p_invariants"] == [{f"X{i}": 1 for i in range(11)}]
+    assert rep["structural"]["p_invariants"] == [
+        {f"X{i}": 1 for i in range(11)},
+        # every place but X8 and X9, and the memories X8 or X9 always carries: one token
+        {**{f"X{i}": 1 for i in range(11) if i not in (8, 9)},
+         **{f"from_X{i}": 1 for i in (1, 2, 3, 4, 5, 6, 8)}}]
     html = (out / "report.html").read_text()
     assert "<svg" in html and "P7" in html and "http" not in html.split("<svg", 1)[0].lower()
-    assert json.loads((out / "report.json").read_text())["states"] == 11
+    assert json.loads((out / "report.json").read_text())["states"] == 23
     assert "| P1 |" in (out / "report.md").read_text()
 
 

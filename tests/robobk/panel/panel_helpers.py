@@ -108,7 +108,8 @@ def serve(tmp_path, *extra, time_scale=8.0, bites=2, nofile=None, config=None):
            "--out", str(out), *extra]
     # the pairing token is kept in the XDG config directory: the test's own, never the user's
     env = dict(os.environ, PYTHONUNBUFFERED="1",
-               XDG_CONFIG_HOME=str(config or tmp_path / "config"))
+               XDG_CONFIG_HOME=str(config or tmp_path / "config"),
+               XDG_DATA_HOME=str(tmp_path / "data"))      # and the profiles: never the user's
     def limit():
         import resource
         resource.setrlimit(resource.RLIMIT_NOFILE, (nofile, nofile))

@@ -86,23 +86,43 @@ def _stop_mid_approach(server, page):
     expect(page.get_by_role("alert")).to_contain_text("Pause is not possible now", timeout=WAIT)
 
 
-def test_pause_then_resume(server, page):
+def test_pause_mid_approach_then_resume_goes_on_without_going_home(tmp_path, page):
+    server = serve(tmp_path, time_scale=2.0)      # the approach (X5) lasts about 3 s here
+    try:
+        _pause_resume_move_away(server, page)
+    finally:
+        server.stop()
+
+
+def _pause_resume_move_away(server, page):
     page.goto(server.url + "/")
     # the settings form shows the meal's values; a meal on the simulated sensor has no eye
     # spacing to set, so that field is not offered
     expect(page.get_by_label("Stand-off (mm)")).to_have_value("67", timeout=WAIT)
     expect(page.get_by_label("Eye spacing (mm)")).to_be_hidden()
     button(page, "Start meal").click()
-    expect(status(page)).to_have_text(re.compile(r"^X[1-6] "), timeout=WAIT)
+    expect(status(page)).to_have_text(re.compile(r"^X5 "), timeout=WAIT)
     expect(button(page, "Resume")).to_be_disabled()
+    expect(page.get_by_label("Stand-off (mm)")).to_be_disabled()     # locked in motion
     button(page, "Pause").click()
     expect(status(page)).to_have_text(re.compile(r"^X9 Paused"), timeout=WAIT)
     assert server.state()["moving"] is False
-    button(page, "Resume").click()
-    expect(status(page)).to_have_text(re.compile(r"^X0"), timeout=WAIT)
-    button(page, "Start meal").click()
-    expect(status(page)).to_have_text(re.compile(r"^X[1-6] "), timeout=WAIT)
-    assert [s for s, k in user_events(server.records())] == ["u1", "u10", "u1", "u1"]
+    button(page, "Resume").click()                # the approach goes on from where it stopped
+    expect(status(page)).to_have_text(re.compile(r"^X6 "), timeout=WAIT)
+    button(page, "Move away").click()             # back to the approach's start, no stop
+    expect(status(page)).to_have_text(re.compile(r"^X(7|1|2) "), timeout=WAIT)
+    assert server.stop() == 0
+    recs = server.records()
+    fires = [r for r in recs if r["kind"] == "fire"]
+    trail = [r["transition"] for r in fires]
+    i = trail.index("u10_X5_X9")
+    assert trail[i - 1] == "u4_X4_X5" and trail[i:i + 3] == ["u10_X5_X9", "u1_X9_X5", "u5_X5_X6"]
+    # the logged markings from the start of the meal to the move away: home never marked
+    j = trail.index("move_away_X6_X7")
+    assert [r["marking"].get("X0", 0) for r in fires[:j + 1]] == [0] * (j + 1)
+    assert fires[i]["marking"] == {"X9": 1, "from_X5": 1}
+    assert [s for s, k in user_events(recs)][:4] == ["u1", "u10", "u1", "move_away"]
+    assert all(k == "fire" for s, k in user_events(recs)[:4])
 
 
 def test_single_switch_scans_the_enabled_controls_and_a_long_press_stops(server, page):

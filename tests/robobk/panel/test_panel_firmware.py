@@ -12,7 +12,7 @@ from robobk.panel.session import PanelSession
 WAIT = 120.0       # wall seconds: a bound that only ends a hang
 
 
-def test_a1_pauses_and_a2_confirms_on_the_simulated_firmware():
+def test_a1_pauses_and_a2_resumes_on_the_simulated_firmware():
     s = PanelSession.launch(lambda: assemble(plant="serial", port="sim", bites=1, camera=False))
     asm = s.asm
     try:
@@ -24,8 +24,8 @@ def test_a1_pauses_and_a2_confirms_on_the_simulated_firmware():
         assert s.wait_for(lambda st: st["place"] == "X9", WAIT), s.state()
         board.press_button("hold", False)
         assert s.wait_for(lambda st: not st["moving"], WAIT)
-        board.press_button("resume")
-        assert s.wait_for(lambda st: st["place"] == "X0", WAIT), s.state()
+        board.press_button("resume")           # the paused step goes on (no re-homing)
+        assert s.wait_for(lambda st: st["place"] != "X9", WAIT), s.state()
         board.press_button("resume", False)
     finally:
         s.shutdown()
@@ -33,4 +33,6 @@ def test_a1_pauses_and_a2_confirms_on_the_simulated_firmware():
              if r["kind"] == "fire"]
     assert any(t.startswith("u10_") and t.endswith("_X9") and src == "plant:hold_pressed"
                for t, src in fires), fires
-    assert ("u1_X9_X0", "plant:resume_pressed") in fires
+    (paused,) = [t[len("u10_"):-len("_X9")] for t, src in fires if src == "plant:hold_pressed"]
+    assert (f"u1_X9_{paused}", "plant:resume_pressed") in fires
+    assert "u1_X9_X0" not in [t for t, _ in fires]
