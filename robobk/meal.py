@@ -147,9 +147,8 @@ def plan_meal(bites: int, scenario=None, net_path=None, supervisor_path=None, *,
     arm = load_arm(sc.path("arm"))
     check_feeding_geometry(sc, params, limits, arm, scenario, supervisor_path)
     reach = check_spoon_geometry(sc, limits, arm, scenario)
-    check_stand_off(sc, limits, reach, (profile.source if profile is not None
-                                        and profile.stand_off_mm is not None else scenario),
-                    params.placement_error_mm)
+    src = profile.source if profile is not None and profile.stand_off_mm is not None else scenario
+    check_stand_off(sc, limits, reach, src, params.placement_error_mm)
     from .config.bundle import verify_bundle
 
     verify_bundle(net, config, limits, net_file=net_file, supervisor_file=supervisor_path)

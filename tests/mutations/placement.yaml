@@ -66,8 +66,8 @@ mutations:
     mechanism: every meal's pre-run check uses the configured feeding.placement_error_mm
     file: robobk/meal.py
     find: |
-        check_stand_off(sc, limits, reach, scenario, params.placement_error_mm)
+        check_stand_off(sc, limits, reach, src, params.placement_error_mm)
     replace: |
-        check_stand_off(sc, limits, reach, scenario, 10.0)
+        check_stand_off(sc, limits, reach, src, 10.0)
     kills:
       - tests/safety/test_head_motion.py::test_the_configured_placement_error_is_in_the_pre_run_sum

@@ -34,13 +34,13 @@
     fetch("/api/profile", { credentials: "same-origin" }).then((r) => r.json()).then(render);
   }
 
-  // settings are locked while the arm moves (the server refuses them there too)
+  // settings are locked while the arm moves: the values cannot be edited (the server refuses
+  // a change there too, and Save says why), and no person can be chosen
   function lock() {
     const st = window.robobkPanel && window.robobkPanel.state;
     const open = Boolean(st) && EDITABLE.includes(st.place) && !st.moving;
-    for (const el of document.querySelectorAll("#settings input, #settings button, #person-name, #person-use")) {
-      el.disabled = !open;
-    }
+    for (const el of document.querySelectorAll("#settings input")) el.readOnly = !open;
+    for (const el of document.querySelectorAll("#person-name, #person-use")) el.disabled = !open;
   }
 
   document.addEventListener("DOMContentLoaded", () => {

@@ -103,7 +103,8 @@ def _pause_resume_move_away(server, page):
     button(page, "Start meal").click()
     expect(status(page)).to_have_text(re.compile(r"^X5 "), timeout=WAIT)
     expect(button(page, "Resume")).to_be_disabled()
-    expect(page.get_by_label("Stand-off (mm)")).to_be_disabled()     # locked in motion
+    expect(page.get_by_label("Stand-off (mm)")).not_to_be_editable()  # locked in motion
+    expect(button(page, "Use these settings")).to_be_disabled()
     button(page, "Pause").click()
     expect(status(page)).to_have_text(re.compile(r"^X9 Paused"), timeout=WAIT)
     assert server.state()["moving"] is False
