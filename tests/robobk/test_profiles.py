@@ -129,3 +129,17 @@ def test_the_approach_speed_of_a_profile_is_the_one_the_meal_runs(db):
     p = ProfileStore(db).get("eve")
     f = plan_meal(1, profile=p).scenario.feeding
     assert (f.stand_off_mm, f.linear_speed_mm_s, f.speed_scale) == (72.0, 20.0, 0.4)
+
+
+def test_serve_refuses_a_profile_the_panel_does_not_allow_before_it_binds(capsys, db, tmp_path):
+    # 42 mm is a possible eye spacing (40-80) but outside the shipped panel's 45-80 mm
+    ProfileStore(db).add(Profile("gus", eye_distance_mm=42.0, long_press_s=1.5))
+    code, out, err = cli(capsys, "serve", "--sim", "--plant", "ideal", "--http-port", "0",
+                         "--profile", "gus", "--profiles", db, "--out", str(tmp_path / "s"))
+    assert code == 2 and "column eye_distance_mm" in err and "45 to 80 mm" in err
+    assert "open http" not in out and not (tmp_path / "s").exists()
+    from robobk.panel.config import load_panel_config
+    from robobk.profiles.store import panel_config_for
+
+    ok = panel_config_for(Profile("gus", long_press_s=1.5, scan_s=2.0), load_panel_config())
+    assert (ok.single_switch.long_press_s, ok.single_switch.scan_s) == (1.5, 2.0)

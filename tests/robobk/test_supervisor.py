@@ -490,3 +490,18 @@ def test_the_supervisor_enables_exactly_what_the_net_library_enables(net):
         s.process()
         if s.fired == [name]:  # the only one its signal enables
             assert s.marking == kernel[name] == fire(net, m0, name)
+
+
+def test_a_pause_without_its_memory_is_a_broken_invariant_and_forces_the_stop(feeding_net):
+    # X9 must always remember where it was entered from (X8 + X9 = the from_X* places): a
+    # memory lost, or a second one, is a corrupted state like a second token
+    plant = IdealPlant()
+    names = {p.action for p in feeding_net.places if p.action}
+    sup = Supervisor(feeding_net, plant, {n: Action for n in names})
+    drive(sup, "u1", "u10")
+    assert sup.place == "X9" and sup.marking_dict() == {"X9": 1, "from_X1": 1}
+    assert sup.place_of({"X9": 1, "from_X1": 1}) == "X9"
+    assert sup.inject_marking({"X9": 1}) is False
+    assert sup.halted and sup.place == "X8" and sup.marking_dict() == {"X8": 1, "from_X8": 1}
+    sup2 = Supervisor(feeding_net, IdealPlant(), {n: Action for n in names})
+    assert sup2.inject_marking({"X9": 1, "from_X1": 1, "from_X5": 1}) is False and sup2.halted
