@@ -40,6 +40,9 @@ class PanelProfiles:
         self.profile = profile
         self._meal_start = None       # (wall time, plant time, len(fired)) of the running meal
         self._home = next((p for p, a in session.sup.bindings.items() if a == "park"), None)
+        # a stop or a hold before any meal began (the server's own stop at shutdown) is no meal
+        self._resting = {p for p, a in session.sup.bindings.items()
+                         if a in ("park", "emergency_stop", "hold_for_confirmation")}
         session.sup.add_listener(self._on_record)
 
     def _store(self):
@@ -50,7 +53,7 @@ class PanelProfiles:
         if kind != "fire":
             return
         sup, place = self.session.sup, self.session.sup.place
-        if self._meal_start is None and place != self._home:
+        if self._meal_start is None and place not in self._resting:
             self._meal_start = (time.time(), sup.now(), len(sup.fired) - 1)
         elif self._meal_start is not None and place == self._home:
             self.record()

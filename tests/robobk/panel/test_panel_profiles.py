@@ -70,6 +70,9 @@ def test_a_person_chosen_at_the_start_sets_the_meal_locked_in_motion_and_gets_a_
     (meal,) = view["meals"]
     assert meal["command"] == "serve" and meal["bites_delivered"] == meal["bites_requested"] == 2
     assert meal["pauses"] == 0 and meal["faults"] == [] and meal["final_place"] == "X0"
+    # the server's own stop at shutdown, with no meal running, adds no row
+    assert _calls(app, ("POST", "/api/events", {"signal": "u8"}, A))[0][0] == 200
+    assert s.profiles.record() is None and len(ProfileStore(db).meals("ann")) == 1
 
 
 def test_resume_continues_the_approach_and_move_away_retracts_without_a_stop(served):
