@@ -53,7 +53,7 @@ def test_composed_model_p1_p9_hold_and_stay_finite(k):
     failing = [p.id for p in props.properties if not check(g, p.tree).holds]
     assert failing == []
     assert g.place_bounds()["bowl"] == k
-    assert 0 < g.num_states < 100 * (k + 1)
+    assert 0 < g.num_states < 200 * (k + 1)          # linear in the portions (144·k + 3)
 
 
 def test_composed_model_with_an_empty_bowl_cannot_feed():

@@ -61,4 +61,4 @@ def test_inhibitors_and_capacities_in_promela():
 def test_a_wrong_claim_is_reported_as_a_mismatch():
     net = load_net(MODELS / "feeding.net.yaml")
     cc = cross_check(net, 12, False, hash_bits=16, memory_mb=512)
-    assert not cc["agree"] and cc["their_states"] == 11
+    assert not cc["agree"] and cc["their_states"] == reachability_graph(net).num_states

@@ -50,9 +50,26 @@ def test_p_invariants_are_invariant_and_minimal(net):
         assert not a < b                           # minimal supports
 
 
+STATES = [f"X{i}" for i in range(11)]
+
+
+def feeding_states():
+    """The feeding net on its states X0-X10 alone (the from_X* memories dropped): the
+    reconstruction's state machine."""
+    net = load_net(FEEDING)
+    keep = lambda arcs: {p: w for p, w in arcs if p in STATES}   # noqa: E731
+    return Net("feeding-states", [p for p in net.places if p.name in STATES],
+               [Transition(t.name, label=t.label, inputs=keep(t.inputs), outputs=keep(t.outputs))
+                for t in net.transitions], initial={"X0": 1})
+
+
 def test_feeding_one_token_invariant_holds_structurally():
     net = load_net(FEEDING)
-    assert p_invariants(net) == [{p: 1 for p in net.place_names}]
+    invs = p_invariants(net)
+    assert {p: 1 for p in STATES} in invs
+    # and a second semiflow: every place but X8 and X9, with the memory X8 or X9 carries
+    assert {**{p: 1 for p in STATES if p not in ("X8", "X9")},
+            **{p: 1 for p in net.place_names if p.startswith("from_")}} in invs and len(invs) == 2
     assert structural_bounds(net) == [1] * len(net.places)
 
 
@@ -111,7 +128,7 @@ def test_siphons_and_traps():
 
 
 def test_commoner_on_free_choice_nets_matches_liveness():
-    feed = load_net(FEEDING)
+    feed = feeding_states()
     assert is_free_choice(feed) and is_state_machine(feed)
     c = commoner(feed)
     g = reachability_graph(feed)
