@@ -59,8 +59,8 @@ class SupervisorMachine(RuleBasedStateMachine):
         handled = [r for r in self.sup.log.records[n:] if r["kind"] in ("fire", "reject")]
         first = handled[0]
         assert first["event"]["signal"] == "u8"
-        if before != NET.marking({"X8": 1}):
-            assert first["kind"] == "fire" and first["marking"] == {"X8": 1}
+        if self.sup.place_of(before) != "X8":          # X8 with whichever memory (from_X*)
+            assert first["kind"] == "fire" and self.sup.place_of(first["marking"]) == "X8"
             assert not self.plant.drives_enabled
 
     @rule(fault=st.sampled_from(FAULTS))
