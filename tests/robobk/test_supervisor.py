@@ -51,8 +51,13 @@ def drive(sup, *signals):
 
 # ---------------------------------------------------------------- invariants
 
+#: the feeding net's P-invariants: one token over X0-X10; X8 and X9 each with one memory
+#: (from_X1 ... from_X6: where the pause came from; from_X8: the stop)
+FEEDING_INVARIANTS = [tuple([1] * 11 + [0] * 7), tuple([0] * 8 + [1, 1, 0] + [-1] * 7)]
+
+
 def test_feeding_net_has_the_one_token_invariant(feeding_net):
-    assert p_invariant_basis(feeding_net) == [tuple([1] * 11)]
+    assert p_invariant_basis(feeding_net) == FEEDING_INVARIANTS
 
 
 def test_invariant_basis_of_two_independent_cycles():
@@ -347,7 +352,7 @@ def test_the_jsonl_log_records_every_event_with_both_clocks(feeding_net, tmp_pat
     for r in handled:
         assert {"mono", "wall", "t", "marking", "plant"} <= set(r)
         assert r["plant"]["drives"] in (True, False)
-    assert recs[0]["net_sha256"] and recs[0]["invariants"] == [[1] * 11]
+    assert recs[0]["net_sha256"] and recs[0]["invariants"] == [list(y) for y in FEEDING_INVARIANTS]
     assert [r["seq"] for r in recs] == list(range(1, len(recs) + 1))
 
 
@@ -485,3 +490,18 @@ def test_the_supervisor_enables_exactly_what_the_net_library_enables(net):
         s.process()
         if s.fired == [name]:  # the only one its signal enables
             assert s.marking == kernel[name] == fire(net, m0, name)
+
+
+def test_a_pause_without_its_memory_is_a_broken_invariant_and_forces_the_stop(feeding_net):
+    # X9 must always remember where it was entered from (X8 + X9 = the from_X* places): a
+    # memory lost, or a second one, is a corrupted state like a second token
+    plant = IdealPlant()
+    names = {p.action for p in feeding_net.places if p.action}
+    sup = Supervisor(feeding_net, plant, {n: Action for n in names})
+    drive(sup, "u1", "u10")
+    assert sup.place == "X9" and sup.marking_dict() == {"X9": 1, "from_X1": 1}
+    assert sup.place_of({"X9": 1, "from_X1": 1}) == "X9"
+    assert sup.inject_marking({"X9": 1}) is False
+    assert sup.halted and sup.place == "X8" and sup.marking_dict() == {"X8": 1, "from_X8": 1}
+    sup2 = Supervisor(feeding_net, IdealPlant(), {n: Action for n in names})
+    assert sup2.inject_marking({"X9": 1, "from_X1": 1, "from_X5": 1}) is False and sup2.halted
