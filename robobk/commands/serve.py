@@ -56,6 +56,12 @@ def register(subparsers) -> None:
                         "counts when it closes (models/panel.yaml mouth_open)")
     p.add_argument("--panel", metavar="FILE", default=None,
                    help="the panel's controls and timings (default models/panel.yaml)")
+    p.add_argument("--voice", metavar="SRC", default=None,
+                   help="voice commands (stop, pause, resume, next bite) heard in this 16 kHz "
+                        "mono WAV, or '-' for a WAV stream on standard input (a microphone: "
+                        "arecord -q -f S16_LE -r 16000 -c 1 -t wav | robobk serve --voice -)")
+    p.add_argument("--voice-file", metavar="FILE", default=None,
+                   help="the voice commands' phrases and thresholds (default models/voice.yaml)")
     p.add_argument("--no-camera", action="store_true", help="do not render the camera")
     p.add_argument("--hardware", metavar="FILE", default=None,
                    help="with --port: the hardware file robobk doctor wrote (required on a real "
@@ -88,6 +94,22 @@ def _bind(host: str, port: int) -> socket.socket:
     return sock
 
 
+def _voice(args, panel):
+    """(spotter, audio chunks, voice config) for ``--voice``, or None; bad input raises."""
+    if args.voice is None:
+        if args.voice_file is not None:
+            from ..errors import RobobkError
+            raise RobobkError("--voice-file: expected --voice SRC with it, found none")
+        return None
+    from ..voice.config import load_voice_config
+    from ..voice.spotter import Spotter, open_wav, wav_chunks
+
+    cfg = load_voice_config(args.voice_file, panel=panel)
+    spotter = Spotter(cfg)
+    load_voice_config(args.voice_file, panel=panel, dictionary=spotter.knows)
+    return spotter, wav_chunks(open_wav(args.voice), cfg.chunk_s, pace=True), cfg
+
+
 def run(args) -> int:
     import uvicorn
 
@@ -116,6 +138,7 @@ def run(args) -> int:
     if args.bites > panel.settings.max_bites:
         raise RobobkError(f"--bites: expected at most the panel's settings.max_bites "
                           f"({panel.settings.max_bites}, the bowl's portions), found {args.bites}")
+    voice = _voice(args, panel)         # checked before anything moves
     camera = None
     if args.camera is not None:        # opened first: a bad source is bad input, nothing moves
         from ..vision.sources import open_source
@@ -152,18 +175,31 @@ def run(args) -> int:
             camera.close()
         raise
     asm = session.asm
+    if voice is not None:
+        from ..voice.commands import VoiceCommands, listen
+
+        spotter, chunks, vcfg = voice
+        listen(spotter, chunks, VoiceCommands(session, vcfg), on_error=lambda exc: print(
+            f"robobk serve: voice commands ended: {exc}", flush=True))
+        print(f"robobk serve: voice commands "
+              f"{', '.join(repr(c.phrase) for c in vcfg.commands)} from "
+              f"{'standard input' if args.voice == '-' else args.voice}", flush=True)
     from ..panel.gate import Gate, gated_h11
 
     gate = Gate(panel.connections)
     codes = None
     if token is not None:
-        from ..panel.pairing import PairingCodes, lan_address
+        from ..panel.pairing import PairingCodes, lan_address, pair_url, qr_terminal
 
         lan = lan_address(host)
         lan = f"[{lan}]" if ":" in lan else lan
-        codes = PairingCodes(lambda code: print(
-            f"robobk serve: pairing code {code} — on the phone open http://{lan}:{port}/login "
-            f"and type it, or open http://{lan}:{port}/login#code={code}", flush=True))
+        base = f"http://{lan}:{port}"
+
+        def show(code):
+            print(f"robobk serve: pairing code {code} — on the phone scan this QR code, or open "
+                  f"{base}/login and type it, or open {pair_url(base, code)}\n"
+                  f"{qr_terminal(pair_url(base, code))}", flush=True)
+        codes = PairingCodes(show, base)
     app = create_app(session, Guard(token=token, port=port, codes=codes), gate)
     shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
     shown = f"[{shown}]" if ":" in shown else shown

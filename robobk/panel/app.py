@@ -12,6 +12,7 @@
 ``GET /api/config``        the controls, single-switch timings, heartbeat period
 ``GET /api/net.svg``       the net drawn from the net file
 ``GET /api/camera.jpg``    the latest camera frame with the detections drawn
+``GET /api/pair/qr.svg``   the current pairing code's QR code (bound beyond loopback only)
 ``WS /ws?client=ID``       state on every change (``&beat=1``: a heartbeat-only socket)
 =========================  ===============================================================
 
@@ -308,6 +309,19 @@ def create_app(session, guard: Guard | None = None, gate=None) -> Starlette:
         jpeg = await run_in_threadpool(frame_jpeg, frame, 80, faces)
         return Response(jpeg, media_type="image/jpeg", headers={"Cache-Control": "no-store"})
 
+    async def pair_qr(request):
+        """The current pairing code as a QR code, for the caregiver's screen (a paired client
+        only: the guard answers 401 to any other)."""
+        codes = guard.codes
+        if codes is None or codes.url is None:
+            return JSONResponse({"error": "expected a panel bound beyond loopback (robobk serve "
+                                          "--host 0.0.0.0), found no pairing codes: this "
+                                          "machine's browser needs none"}, 404)
+        from .pairing import qr_svg
+
+        return Response(qr_svg(codes.url), media_type="image/svg+xml",
+                        headers={"Cache-Control": "no-store"})
+
     async def beats(websocket: WebSocket, client: str):
         """A heartbeat-only socket (the page's worker): every message is a beat."""
         try:
@@ -402,6 +416,7 @@ def create_app(session, guard: Guard | None = None, gate=None) -> Starlette:
         Route("/api/meal", meal, methods=["POST"]),
         Route("/api/heartbeat", heartbeat, methods=["POST"]),
         Route("/api/net.svg", net_drawing), Route("/api/camera.jpg", camera),
+        Route("/api/pair/qr.svg", pair_qr),
         WebSocketRoute("/ws", ws),
         Mount("/static", StaticFiles(directory=static), name="static"),
     ]

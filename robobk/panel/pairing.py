@@ -12,6 +12,11 @@ code to type, the address a phone can reach.
   after each use, and after :data:`MAX_TRIES` wrong guesses, a new one is printed.
 - The **address**: the machine's address on its network (the one its default route leaves
   from), which a phone can reach; a host name often cannot be resolved there.
+- A **QR code** of the address with the code (``http://ADDRESS:PORT/login#code=CODE``,
+  :func:`pair_url`) is printed in the terminal with each new code (:func:`qr_terminal`), and
+  the caregiver's screen shows the current one (``GET /api/pair/qr.svg``, :func:`qr_svg`,
+  for a client already paired): a phone's camera opens it, the page trades the code for
+  the cookie and wipes it from the address.  The token itself is never in a QR code.
 
 Examples
 --------
@@ -21,18 +26,24 @@ Examples
 >>> c = codes.code
 >>> codes.redeem("nope"), codes.redeem(c), codes.redeem(c)
 (False, True, False)
+>>> pair_url("http://192.0.2.5:8000", "123456")
+'http://192.0.2.5:8000/login#code=123456'
+>>> qr_svg("http://192.0.2.5:8000/login#code=123456")[:5]
+b'<?xml'
 """
 
 from __future__ import annotations
 
 import hmac
+import io
 import os
 import secrets
 import socket
 import threading
 from pathlib import Path
 
-__all__ = ["token_path", "stored_token", "lan_address", "PairingCodes", "MAX_TRIES"]
+__all__ = ["token_path", "stored_token", "lan_address", "PairingCodes", "MAX_TRIES", "pair_url",
+           "qr_terminal", "qr_svg"]
 
 #: wrong codes before the code is replaced (a guesser has 5 in a million per code)
 MAX_TRIES = 5
@@ -76,10 +87,38 @@ def lan_address(bound: str) -> str:
         return "127.0.0.1" if family == socket.AF_INET else "::1"
 
 
-class PairingCodes:
-    """The current six-digit code; ``printer(code)`` is told each new one."""
+def pair_url(base: str, code: str) -> str:
+    """The address that pairs a device: the code in the fragment (never sent to a server)."""
+    return f"{base}/login#code={code}"
 
-    def __init__(self, printer):
+
+def _qr(text: str):
+    import segno
+
+    return segno.make(text, error="m")
+
+
+def qr_terminal(text: str) -> str:
+    """``text`` as a QR code of block characters, for a terminal (dark on light)."""
+    buf = io.StringIO()
+    _qr(text).terminal(out=buf, compact=True, border=2)
+    return buf.getvalue()
+
+
+def qr_svg(text: str) -> bytes:
+    """``text`` as a QR code in SVG, titled for screen readers."""
+    buf = io.BytesIO()
+    _qr(text).save(buf, kind="svg", scale=6, border=4, title="Pairing QR code",
+                   desc="Scan with the phone's camera to pair it with the robot's panel")
+    return buf.getvalue()
+
+
+class PairingCodes:
+    """The current six-digit code; ``printer(code)`` is told each new one; ``base``: the
+    panel's address on its network (``http://ADDRESS:PORT``), for :attr:`url`."""
+
+    def __init__(self, printer, base: str | None = None):
+        self.base = base
         self._printer = printer
         self._lock = threading.Lock()
         self._tries = 0
@@ -90,6 +129,11 @@ class PairingCodes:
         self.code = f"{secrets.randbelow(10 ** 6):06d}"
         self._tries = 0
         self._printer(self.code)
+
+    @property
+    def url(self) -> str | None:
+        """The current code's pairing address (``None`` without ``base``)."""
+        return None if self.base is None else pair_url(self.base, self.code)
 
     def redeem(self, given) -> bool:
         """True once for the current code; a wrong one counts towards :data:`MAX_TRIES`."""

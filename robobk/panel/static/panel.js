@@ -325,3 +325,19 @@
     loadSettings();
   });
 })();
+
+// Pair a phone: the current pairing code's QR code, shown while the box is open and
+// fetched again every few seconds (a code works once).  Bound to loopback there are no
+// codes (the route answers 404) and the box stays hidden.
+(function () {
+  const box = document.getElementById("pair"), img = document.getElementById("pair-qr");
+  if (!box || !img) return;
+  let timer = null;
+  const load = () => { img.src = "/api/pair/qr.svg?n=" + Date.now(); };
+  fetch("/api/pair/qr.svg", {cache: "no-store"}).then(r => { box.hidden = !r.ok; })
+    .catch(() => { box.hidden = true; });
+  box.addEventListener("toggle", () => {
+    clearInterval(timer);
+    if (box.open) { load(); timer = setInterval(load, 5000); }
+  });
+})();
