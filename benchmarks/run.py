@@ -29,7 +29,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 from . import (arm_model, firmware, model_checker, model_checker_counters, panel, safety, sim,
-               sim_campaign, startup, vision)
+               sim_campaign, startup, vision, voice)
 
 #: (name, title, module, its benchmark function)
 SECTIONS = [
@@ -43,6 +43,7 @@ SECTIONS = [
     ("firmware", "Firmware (simulated cycles under simavr)", firmware, firmware.bench_firmware),
     ("panel", "Web panel (page liveness)", panel, panel.bench_panel),
     ("vision", "Vision (detectors, servoing, camera meal)", vision, vision.bench_vision),
+    ("voice", "Voice commands (keyword spotting in noise and babble)", voice, voice.bench_voice),
     ("safety", "Reliability (fault campaign, fuzzing)", safety, safety.bench_safety),
     ("safety-firmware", "Reliability on the simulated firmware (fault campaign)", sim_campaign,
      sim_campaign.bench_sim_campaign),

@@ -27,6 +27,9 @@ __all__ = ["VOICES", "BABBLE", "Utterance", "synth", "command_stream", "backgrou
            "require_tools"]
 
 RATE = 16000
+#: s of each babble talker's own talk; a longer background repeats it (each talker from
+#: its own offset and with its own length, so the mixture does not repeat)
+TALK_S = 90.0
 #: espeak-ng voices (accent + variant): men, women, several accents of English
 VOICES = ("en-us", "en-gb", "en-gb-scotland", "en-029", "en-gb-x-rp", "en-us+f3", "en-gb+f2",
           "en-us+m3", "en-gb-x-gbclan+f4", "en-us+m7", "en-gb-x-gbcwmd+f1", "en-029+m2")
@@ -88,7 +91,7 @@ def synth(text: str, voice: str, speed: int, pitch: int, tmp: Path) -> np.ndarra
     """``text`` spoken by espeak-ng, resampled by sox to 16 kHz mono, peak at -3 dBFS."""
     raw, out = tmp / "say.wav", tmp / "say16.wav"
     _run(["espeak-ng", "-v", voice, "-s", str(speed), "-p", str(pitch), "-w", str(raw), text])
-    _run(["sox", str(raw), "-r", str(RATE), "-c", "1", "-b", "16", str(out), "norm", "-3"])
+    _run(["sox", "-R", str(raw), "-r", str(RATE), "-c", "1", "-b", "16", str(out), "norm", "-3"])
     return _read(out)
 
 
@@ -102,23 +105,26 @@ def _background(seconds: float, rng: random.Random, tmp: Path, noise_db: float,
     """Pink noise and three talkers of :data:`BABBLE`, mixed by sox (``noise_db`` and
     ``babble_db``: their levels against a -3 dBFS voice; ``None``: no babble)."""
     talkers = []
+    total = int(seconds * RATE)
     for k in range(0 if babble_db is None else 3):
         parts, n = [], 0
-        while n < seconds * RATE:
+        while n < min(seconds, TALK_S) * RATE:
             parts.append(synth(rng.choice(BABBLE), rng.choice(VOICES), rng.randint(140, 190),
                                rng.randint(20, 80), tmp))
             parts.append(np.zeros(rng.randint(RATE // 5, RATE)))
             n += len(parts[-2]) + len(parts[-1])
+        talk = np.concatenate(parts)           # a longer background repeats it, talker by
+        talk = np.resize(np.roll(talk, rng.randrange(len(talk))), total)   # talker, out of step
         talkers.append(tmp / f"talker{k}.wav")
-        _write(talkers[-1], np.concatenate(parts)[: int(seconds * RATE)])
+        _write(talkers[-1], talk)
     noise, out = tmp / "noise.wav", tmp / "background.wav"
-    _run(["sox", "-n", "-r", str(RATE), "-c", "1", "-b", "16", str(noise), "synth", f"{seconds}",
+    _run(["sox", "-R", "-n", "-r", str(RATE), "-c", "1", "-b", "16", str(noise), "synth", f"{seconds}",
           "pinknoise", "norm", f"{noise_db - 3:.1f}"])
     if babble_db is None:
         return noise
     babble = tmp / "babble.wav"
-    _run(["sox", "-m", *map(str, talkers), str(babble), "norm", f"{babble_db - 3:.1f}"])
-    _run(["sox", "-m", "-v", "1", str(noise), "-v", "1", str(babble), str(out)])
+    _run(["sox", "-R", "-m", *map(str, talkers), str(babble), "norm", f"{babble_db - 3:.1f}"])
+    _run(["sox", "-R", "-m", "-v", "1", str(noise), "-v", "1", str(babble), str(out)])
     return out
 
 
@@ -153,7 +159,7 @@ def command_stream(path, phrases, seed: int = 0, noise_db: float = -20.0,
         speech = tmp / "speech.wav"
         _write(speech, np.concatenate(track))
         bg = _background(n / RATE, rng, tmp, noise_db, babble_db)
-        _run(["sox", "-m", "-v", "1", str(speech), "-v", "1", str(bg), str(path)])
+        _run(["sox", "-R", "-m", "-v", "1", str(speech), "-v", "1", str(bg), str(path)])
     return truth
 
 
