@@ -27,6 +27,7 @@ heartbeat:
 single_switch:
   scan_s: 1.2                  # the highlight moves to the next enabled control this often
   long_press_s: 1.0            # holding the switch this long presses Stop
+  select_key: Enter            # two-switch mode: Space steps, this key selects (Enter, Shift, Control, Alt)
 mouth_open:                    # "open your mouth for the next bite" (simulate/serve --mouth-open)
   # open: vision's face.mouth_open_ratio (models/vision.yaml: inner-lip gap / mouth width)
   closed_ratio: 0.08           # at or below this: closed (on the spoon)

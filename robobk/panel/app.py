@@ -172,7 +172,8 @@ def create_app(session, guard: Guard | None = None, gate=None) -> Starlette:
                          for c in cfg.controls],
             "stop_control": cfg.stop_control,
             "single_switch": {"scan_s": cfg.single_switch.scan_s,
-                              "long_press_s": cfg.single_switch.long_press_s},
+                              "long_press_s": cfg.single_switch.long_press_s,
+                              "select_key": cfg.single_switch.select_key},
             "heartbeat_ms": HEARTBEAT_MS,
             "mode": session.asm.mode,
         }

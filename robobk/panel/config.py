@@ -95,17 +95,27 @@ class Heartbeat:
                              f"{self.timeout_s}")
 
 
+#: The keys a second switch may send (two-switch mode: Space steps, this one selects);
+#: none of them moves the focus.
+SELECT_KEYS = ("Enter", "Shift", "Control", "Alt")
+
+
 @dataclass(frozen=True)
 class SingleSwitch:
-    """Automatic scanning: the highlight moves every ``scan_s``; a long press is Stop."""
+    """Automatic scanning: the highlight moves every ``scan_s``; a long press is Stop.
+    Two-switch mode: Space steps the highlight, ``select_key`` chooses it (no timer)."""
 
     scan_s: float = 1.2
     long_press_s: Annotated[float, Field(gt=0, le=LONG_PRESS_MAX_S)] = 1.0
+    select_key: str = "Enter"
 
     def __post_init__(self):
         if not (self.scan_s > 0 and 0 < self.long_press_s <= LONG_PRESS_MAX_S):
             raise ValueError(f"scan_s must be > 0 and long_press_s within 0..{LONG_PRESS_MAX_S} "
                              f"s, found {self.scan_s}, {self.long_press_s}")
+        if self.select_key not in SELECT_KEYS:
+            raise ValueError(f"select_key must be one of {', '.join(SELECT_KEYS)}, found "
+                             f"{self.select_key!r}")
 
 
 @dataclass(frozen=True)

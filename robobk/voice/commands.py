@@ -7,8 +7,8 @@ posted with source ``user:voice``, like that button, and the net decides.  "stop
 Stop control: the emergency signal (u8) wherever the net enables it.
 
 Voice never leaves the latched stop: a caregiver's control (Release stop) is refused here
-as well as by the file's check, and so is any caregiver signal; in the stop place no voice
-phrase is offered one.  A phrase its control does not offer in the current place is a
+as well as by the file's check (the panel file makes every control that leaves the stop a
+caregiver's); in the stop place no other control offers a signal.  A phrase its control does not offer in the current place is a
 ``panel`` record (``what: refused``, ``source: user:voice``), and nothing is posted.
 
 :func:`listen` runs a spotter over an audio source in a thread of its own
@@ -44,8 +44,6 @@ class VoiceCommands:
         sig = control.signal_in(place)
         if sig is None:
             return None, f"{control.name} is not offered in {place}"
-        if sig in self.panel.caregiver_signals and sig != self.panel.stop_signal:
-            return None, f"{sig} is the caregiver's alone (never by voice)"
         return sig, None
 
     def heard(self, h) -> dict:

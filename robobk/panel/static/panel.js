@@ -54,6 +54,7 @@
   function build(cfg) {
     config = cfg;
     window.robobkPanel.config = cfg;
+    $("select-key").textContent = cfg.single_switch.select_key;
     const box = $("buttons"), slot = $("stop-slot");
     box.textContent = ""; slot.textContent = "";
     for (const c of cfg.controls) {
@@ -202,10 +203,11 @@
     },
     step() { this.index += 1; this.show(); },
     refresh() { if (this.on) this.show(); },
+    two: false,     // two-switch mode: Space steps the highlight, the select key chooses it
     start() {
       this.on = true; this.index = 0; this.show();
       clearInterval(this.timer);
-      if (config) this.timer = setInterval(() => this.step(), config.single_switch.scan_s * 1000);
+      if (config && !this.two) this.timer = setInterval(() => this.step(), config.single_switch.scan_s * 1000);
     },
     stop() {
       this.on = false; clearInterval(this.timer);
@@ -217,11 +219,40 @@
   // The switch (Space).  A long press is Stop whatever the mode; with scanning on, a short
   // press chooses the highlighted control; with it off, a short press is the browser's own.
   // single-switch mode is this screen's (the person's) choice, kept across reloads
-  function setSwitch(on) {
-    $("switch-mode").setAttribute("aria-pressed", String(on));
-    $("switch-help").hidden = !on;
-    try { localStorage.setItem("robobk.singleSwitch", on ? "1" : "0"); } catch (e) { /* private mode */ }
+  function setSwitch(on, two) {
+    two = Boolean(on && two);
+    scan.two = two;
+    $("switch-mode").setAttribute("aria-pressed", String(on && !two));
+    $("two-switch-mode").setAttribute("aria-pressed", String(two));
+    $("switch-help").hidden = !on || two;
+    $("two-switch-help").hidden = !two;
+    try {
+      localStorage.setItem("robobk.singleSwitch", on ? "1" : "0");
+      localStorage.setItem("robobk.twoSwitch", two ? "1" : "0");
+    } catch (e) { /* private mode */ }
     if (on) scan.start(); else scan.stop();
+  }
+
+  // the second switch (two-switch mode): a short press chooses the highlighted control, a
+  // long press is Stop (as the first switch's); it never moves the focus
+  const sel = { downAt: null, timer: null, fired: false };
+  function onSelect(e) {
+    if (!config || !scan.on || !scan.two || e.key !== config.single_switch.select_key) return;
+    e.preventDefault();
+    if (e.type === "keydown") {
+      if (e.repeat || sel.downAt !== null) return;
+      sel.downAt = performance.now(); sel.fired = false;
+      sel.timer = setTimeout(() => {
+        sel.timer = null; sel.fired = true; press(config.stop_control);
+      }, config.single_switch.long_press_s * 1000);
+    } else {
+      if (sel.downAt === null) return;
+      clearTimeout(sel.timer); sel.timer = null; sel.downAt = null;
+      if (sel.fired) return;
+      const list = scan.enabled();
+      const chosen = list.length ? list[scan.index % list.length].dataset.control : null;
+      if (chosen === "done") doneEating(); else if (chosen) press(chosen);
+    }
   }
 
   // with scanning off and nothing focused, three short presses of the switch within
@@ -240,7 +271,7 @@
         if (document.activeElement && document.activeElement.blur) document.activeElement.blur();
         press(config.stop_control);
       }, config.single_switch.long_press_s * 1000);
-      if (scan.on) {
+      if (scan.on && !scan.two) {
         // the highlight holds while the switch is down: the release chooses what was
         // highlighted when the person pressed, even if the scan was due to move on
         clearInterval(scan.timer);
@@ -258,6 +289,10 @@
         const t = performance.now();
         hold.taps = hold.taps.filter((x) => t - x < TAPS_MS).concat([t]);
         if (hold.taps.length >= 3) { hold.taps = []; setSwitch(true); }
+        return;
+      }
+      if (scan.on && scan.two) {
+        if (!wasLong) scan.step();   // the first switch steps; the second one chooses
         return;
       }
       if (scan.on) {
@@ -293,10 +328,14 @@
     const cam = $("camera");
     cam.addEventListener("load", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 200));
     cam.addEventListener("error", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 1000));
-    $("switch-mode").addEventListener("click", () => setSwitch(!scan.on));
-    let stored = null;
-    try { stored = localStorage.getItem("robobk.singleSwitch"); } catch (e) { /* private mode */ }
-    if (stored === "1") setSwitch(true);
+    $("switch-mode").addEventListener("click", () => setSwitch(!(scan.on && !scan.two), false));
+    $("two-switch-mode").addEventListener("click", () => setSwitch(!scan.two, true));
+    let stored = null, two = null;
+    try {
+      stored = localStorage.getItem("robobk.singleSwitch");
+      two = localStorage.getItem("robobk.twoSwitch");
+    } catch (e) { /* private mode */ }
+    if (stored === "1") setSwitch(true, two === "1");
     $("message-dismiss").addEventListener("click", () => showMessage(""));
     $("take-control").addEventListener("click", () => post("/api/control", { action: "claim" }).then((r) => {
       if (r.status !== 200) showMessage("Another screen controls the arm and is still connected.");
@@ -322,6 +361,8 @@
     $("confirm").addEventListener("cancel", () => { asking = null; });
     document.addEventListener("keydown", onKey, true);
     document.addEventListener("keyup", onKey, true);
+    document.addEventListener("keydown", onSelect, true);
+    document.addEventListener("keyup", onSelect, true);
     loadSettings();
   });
 })();

@@ -54,8 +54,15 @@ def _said(phrases, path):
     return path
 
 
+#: thresholds that hear espeak-ng's clear en-us voice (the shipped ones are stricter for the
+#: phrases that move the arm): the test is that nothing heard leaves X8
+KEEN = {"stop": -20, "pause": -30, "resume": -45, "next bite": -55}
+
+
 def test_in_the_latched_stop_no_phrase_said_leaves_it(session, tmp_path):
-    cfg = load_voice_config(panel=session.config)
+    shipped = load_voice_config(panel=session.config)
+    cfg = dataclasses.replace(shipped, commands=tuple(
+        dataclasses.replace(c, threshold_log10=KEEN[c.phrase]) for c in shipped.commands))
     cmds = VoiceCommands(session, cfg)
     assert session.command("u1")["kind"] == "fire"
     heard = cmds.heard(Heard("stop", 0.0))            # "stop" is the emergency signal
@@ -94,11 +101,16 @@ def test_pause_by_voice_is_the_pause_buttons_signal_with_its_own_source(session)
 
 
 @pytest.mark.parametrize("edit, expected", [
-    ("  - {phrase: release, control: release, threshold_log10: -20}\n", "voice never releases"),
-    ("  - {phrase: stop, control: pause, threshold_log10: -20}\n", "a phrase given once"),
-    ("  - {phrase: halt, control: nothing, threshold_log10: -20}\n", "a control of the panel"),
-    ("  - {phrase: halt, control: stop, threshold_log10: -90}\n", "threshold_log10"),
-    ("  - {phrase: xyzzyq, control: stop, threshold_log10: -20}\n", "dictionary"),
+    pytest.param("  - {phrase: release, control: release, threshold_log10: -20}\n",
+                 "voice never releases", id="a caregiver's control"),
+    pytest.param("  - {phrase: stop, control: pause, threshold_log10: -20}\n",
+                 "a phrase given once", id="a phrase twice"),
+    pytest.param("  - {phrase: halt, control: nothing, threshold_log10: -20}\n",
+                 "a control of the panel", id="no such control"),
+    pytest.param("  - {phrase: halt, control: stop, threshold_log10: -90}\n",
+                 "threshold_log10", id="a threshold out of range"),
+    pytest.param("  - {phrase: xyzzyq, control: stop, threshold_log10: -20}\n",
+                 "dictionary", id="a word not in the dictionary"),
 ])
 def test_a_voice_file_that_breaks_a_rule_is_refused_naming_expected_and_found(tmp_path, edit,
                                                                             expected):
