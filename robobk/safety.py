@@ -10,10 +10,17 @@ P11
     the end of X6, i.e. while X4, X5 or X6 is marked.
 P12
     Within ``near_face_m`` of the mouth the spoon moves no faster than
-    ``max_speed_near_face_mps``, and it never comes within ``keepout_m`` of
-    the mouth point.  "The spoon" is its whole bowl: the plant passes the
-    bowl's point nearest the mouth (``Sample.bowl_W``, from the simulated
-    geometry) and that point's speed; the faster of it and the centre counts.
+    ``max_speed_near_face_mps``, and the arm never moves it towards the mouth
+    point inside ``keepout_m`` of it.  "The spoon" is its whole bowl: the plant
+    passes the bowl's point nearest the mouth (``Sample.bowl_W``, from the
+    simulated geometry) and that point's speed; the faster of it and the centre
+    counts.  The keep-out is about the *arm*: a person who leans or lunges into
+    a spoon that holds still or moves away breaks nothing (the contact is the
+    load cell's, which halts the arm: docs/safety-case.md, H10).  Inside the
+    sphere a sample is a breach when the spoon's own motion since the last
+    sample closes on the mouth (beyond ``speed_tol_mps``) at least as fast as
+    the mouth's own motion does; a sample inside with no earlier one to
+    compare (or no time between them) is a breach by its distance alone.
 P13
     Joint limits are never exceeded, and the torque each commanded
     trajectory requires (dynamics, gravity, payload; not external pushes,
@@ -171,6 +178,9 @@ class SafetyMonitor:
     _place_since: float | None = None
     _last_place: str | None = None
     _last_q: np.ndarray | None = None
+    _last_t: float | None = None
+    _last_spoon: np.ndarray | None = None
+    _last_mouth: np.ndarray | None = None
     #: ``recorder(place, sample)`` sees every sample judged (``robobk.audit``: the log's trajectory)
     recorder: object = field(default=None, repr=False)
 
@@ -216,9 +226,11 @@ class SafetyMonitor:
                 out.append(self._v("P12", s, f"spoon at {speed:.3f} m/s, {d:.3f} m from the "
                                              f"mouth (limit {L.max_speed_near_face_mps} m/s within "
                                              f"{L.near_face_m} m)"))
-        if not d >= L.keepout_m:
+        arm, head = self._closing(s, d, dc)
+        if not d >= L.keepout_m and not (arm <= L.speed_tol_mps or arm < head):
             out.append(self._v("P12", s, f"spoon bowl {d:.4f} m from the mouth point (centre "
-                                         f"{dc:.4f} m; keep-out {L.keepout_m} m)"))
+                                         f"{dc:.4f} m; keep-out {L.keepout_m} m), the arm "
+                                         f"closing at {arm:.4f} m/s (the head {head:.4f} m/s)"))
         outside = ~((s.q >= self.lower - 1e-9) & (s.q <= self.upper + 1e-9))
         if outside.any():
             j = int(np.argmax(outside))
@@ -240,6 +252,27 @@ class SafetyMonitor:
                 self.violations.append(v)
             self.counts[v.property] = n + 1
         return out
+
+    def _closing(self, s, d, dc) -> tuple[float, float]:
+        """(the arm's, the mouth's) speed of closing the bowl-to-mouth distance since the last
+        sample (m/s; > 0 closes).  The arm's is the spoon centre's (a point of the tool) along
+        the bowl-to-mouth line, plus what the bowl's nearest point moves faster than the centre
+        (a turning spoon: counted as closing); the mouth's, the mouth point's along it (the
+        centre-to-mouth line when the bowl reaches the mouth point).  No earlier sample, no
+        time between them or a NaN: the arm closes (+inf), the head not."""
+        spoon, mouth = np.asarray(s.spoon_W, float), np.asarray(s.mouth_W, float)
+        last = (self._last_t, self._last_spoon, self._last_mouth)
+        self._last_t, self._last_spoon, self._last_mouth = s.t, spoon.copy(), mouth.copy()
+        if last[0] is None or not s.t - last[0] > 0 or not (d > 0 or dc > 0):
+            return math.inf, 0.0
+        dt = s.t - last[0]
+        bowl = spoon if s.bowl_W is None else np.asarray(s.bowl_W, float)
+        u = (mouth - bowl) / d if d > 0 else (mouth - spoon) / dc     # bowl -> mouth
+        v_spoon = (spoon - last[1]) / dt
+        turn = 0.0 if s.bowl_speed is None else max(0.0, s.bowl_speed - float(np.linalg.norm(v_spoon)))
+        arm = float(v_spoon @ u) + turn
+        head = -float((mouth - last[2]) / dt @ u)
+        return (arm if math.isfinite(arm) else math.inf), (head if math.isfinite(head) else 0.0)
 
     def _v(self, prop, s, msg):
         return Violation(prop, s.t, self.place, msg)

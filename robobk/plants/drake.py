@@ -44,7 +44,7 @@ from ..sim.person import PersonScript, PersonState
 from ..safety import SafetyLimits, SafetyMonitor, Sample, load_safety_limits
 from .base import CameraFrame, PlantEvent, SimulatedDrives
 from .drake_diagram import FAR_CLIP_M, DrakePlantOptions, build_diagram, collision_pairs
-from .loadcell import FACE_STIFFNESS_N_PER_M, SimulatedCell
+from .loadcell import CellOfTheSpoon, SimulatedCell
 
 __all__ = ["DrakePlant", "DrakePlantOptions", "build_diagram"]
 
@@ -81,7 +81,7 @@ def _hermite(m, tau):
     return q, qd
 
 
-class DrakePlant(SimulatedDrives):
+class DrakePlant(CellOfTheSpoon, SimulatedDrives):
     """A :class:`~robobk.plants.Plant` simulated with Drake (see the module notes)."""
 
     n_joints = 4
@@ -128,6 +128,7 @@ class DrakePlant(SimulatedDrives):
         # real arm judges the spoon against the mouth the detectors placed)
         self.mouth_source = None
         self._bowl_boxes = self._spoon_bowl_boxes()
+        self._head_r = self._head_radius()
         if meshcat is not None:
             # look at the arm, the bowl and the person from the side
             meshcat.SetCameraPose(np.array([0.35, -0.95, 0.55]), np.array([0.15, 0.0, 0.18]))
@@ -385,7 +386,7 @@ class DrakePlant(SimulatedDrives):
         # (a still arm next to a head that swayed less than 1 mm cannot start touching anything)
         head = self._head
         if (self._last_check_q is None or np.any(self.q != self._last_check_q)
-                or np.max(np.abs(head - self._last_check_head)) > 1e-3):
+                or self.person.lunging or np.max(np.abs(head - self._last_check_head)) > 1e-3):
             self._last_check_q, self._last_check_head = self.q.copy(), head
             qo = self.scene_graph.get_query_output_port().Eval(self.sg_context)
             hit = qo.HasCollisions()
@@ -413,6 +414,10 @@ class DrakePlant(SimulatedDrives):
         self._food(spoon)
         if self.drop_food and self.spoon_loaded and self.spoon_speed > 0.01:
             self.spoon_loaded, self.drop_food = False, False
+        if self.person.lunging:                 # the head out on a lunge meets the bowl
+            near, _ = self._bowl_nearest(head, None)
+            r = float(np.linalg.norm(near - head))
+            self.person.advance_lunge(self.t, r - self._head_r, (near - head) / max(r, 1e-9))
         for name in self.person.step(self.t, spoon, self.spoon_speed, self.spoon_loaded):
             if name == "bite_taken":
                 self.spoon_loaded = False
@@ -444,44 +449,6 @@ class DrakePlant(SimulatedDrives):
             self._next_viz_t += 1.0 / self.options.meshcat_rate_hz
             self.diagram.ForcedPublish(self.context)
 
-    def _spoon_contact_n(self, qo) -> float:
-        """The spoon's contact force: the deepest penetration of a tool geometry into another
-        body, times the face's stiffness (the spoon and the arm are much stiffer)."""
-        insp = qo.inspector()
-        depth = 0.0
-        for p in qo.ComputePointPairPenetration():
-            if self._tool_frame_id in (insp.GetFrameId(p.id_A), insp.GetFrameId(p.id_B)):
-                depth = max(depth, float(p.depth))
-        return depth * FACE_STIFFNESS_N_PER_M
-
-    def load_reading(self):
-        """What the spoon's load cell reads now (a :class:`~robobk.plants.loadcell.LoadReading`)."""
-        food = self.options.food_mass_kg if self.spoon_loaded else 0.0
-        return self.cell.sample(self.t, food, self.contact_n)
-
-    def _check_cell(self):
-        """As the firmware: a force beyond the contact limit halts and turns the drives off."""
-        if not self.cell_halts:
-            return
-        r = self.load_reading()
-        if not r.healthy:
-            if not self._cell_reported:
-                self._cell_reported = True
-                self._emit("fault", code="LOADCELL")
-            return
-        limit = self._limits.contact_limit_n
-        if abs(r.newtons) <= limit:
-            return
-        if not self._contact_latched:
-            self._contact_latched = True
-            self._emit("fault", code="CONTACT", force_n=round(r.newtons, 3), limit_n=limit)
-        if self._drives:
-            self.estop()
-
-    def enable_drives(self) -> None:
-        self._contact_latched = False
-        super().enable_drives()
-
     def _spoon_bowl_boxes(self):
         """The spoon bowl's collision boxes on the tool body: ``[(R_BG, p_BG, half_size)]``.
 
@@ -512,8 +479,19 @@ class DrakePlant(SimulatedDrives):
         return max(float(np.max(np.linalg.norm(p + (corners * hs) @ R.T, axis=1)))
                    for R, p, hs in self._bowl_boxes)
 
+    def _head_radius(self) -> float:
+        """The radius of the person's head (its sphere collision, models/scene/person.sdf)."""
+        from pydrake.geometry import Sphere
+
+        insp = self.scene_graph.model_inspector()
+        radii = [insp.GetShape(g).radius() for g in
+                 self.plant.GetCollisionGeometriesForBody(self.person_body)
+                 if isinstance(insp.GetShape(g), Sphere)]
+        return max(radii) if radii else 0.0
+
     def _bowl_nearest(self, mouth, h):
-        """The spoon bowl's point nearest the mouth (world) and that material point's speed."""
+        """The spoon bowl's point nearest the mouth (world) and that material point's speed
+        (``h`` None: the point only, the speed 0 and the last poses kept)."""
         X = self.plant.EvalBodyPoseInWorld(self.plant_context, self.tool_body)
         R_WB, p_WB = X.rotation().matrix(), np.array(X.translation())
         best, best_d, speed = None, math.inf, 0.0
@@ -526,12 +504,13 @@ class DrakePlant(SimulatedDrives):
             d = float(np.linalg.norm(w - mouth))
             if d < best_d or best is None:
                 best, best_d = w, d
-                if self._bowl_prev is not None:
+                if self._bowl_prev is not None and h is not None:
                     Rp, pp = self._bowl_prev[i]
                     speed = float(np.linalg.norm(w - (Rp @ c + pp))) / h
                 else:
                     speed = 0.0
-        self._bowl_prev = poses
+        if h is not None:
+            self._bowl_prev = poses
         return best, speed
 
     def _torques(self, qd, qdd):

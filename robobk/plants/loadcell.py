@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 from ..hardware.protocol_gen import LOADCELL_HZ
 
-__all__ = ["G", "LoadReading", "SimulatedCell", "FACE_STIFFNESS_N_PER_M"]
+__all__ = ["G", "LoadReading", "SimulatedCell", "FACE_STIFFNESS_N_PER_M", "CellOfTheSpoon"]
 
 #: standard gravity (the cell is calibrated in newtons; grams are for people)
 G = 9.80665
@@ -84,3 +84,47 @@ class SimulatedCell:
         # seq counts the chip's periods (a plant stepping slower than 80 Hz skips some)
         self._last = LoadReading(t, f, k, True)
         return self._last
+
+
+class CellOfTheSpoon:
+    """The Drake plant's load cell (a mixin of :class:`robobk.plants.drake.DrakePlant`): the
+    contact force from SceneGraph's contact results, the reading, and the halt on a contact
+    beyond the limit, as the firmware's."""
+
+    def _spoon_contact_n(self, qo) -> float:
+        """The spoon's contact force: the deepest penetration of a tool geometry into another
+        body, times the face's stiffness (the spoon and the arm are much stiffer)."""
+        insp = qo.inspector()
+        depth = 0.0
+        for p in qo.ComputePointPairPenetration():
+            if self._tool_frame_id in (insp.GetFrameId(p.id_A), insp.GetFrameId(p.id_B)):
+                depth = max(depth, float(p.depth))
+        return depth * FACE_STIFFNESS_N_PER_M
+
+    def load_reading(self):
+        """What the spoon's load cell reads now (a :class:`~robobk.plants.loadcell.LoadReading`)."""
+        food = self.options.food_mass_kg if self.spoon_loaded else 0.0
+        return self.cell.sample(self.t, food, self.contact_n)
+
+    def _check_cell(self):
+        """As the firmware: a force beyond the contact limit halts and turns the drives off."""
+        if not self.cell_halts:
+            return
+        r = self.load_reading()
+        if not r.healthy:
+            if not self._cell_reported:
+                self._cell_reported = True
+                self._emit("fault", code="LOADCELL")
+            return
+        limit = self._limits.contact_limit_n
+        if abs(r.newtons) <= limit:
+            return
+        if not self._contact_latched:
+            self._contact_latched = True
+            self._emit("fault", code="CONTACT", force_n=round(r.newtons, 3), limit_n=limit)
+        if self._drives:
+            self.estop()
+
+    def enable_drives(self) -> None:
+        self._contact_latched = False
+        super().enable_drives()

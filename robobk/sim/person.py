@@ -25,6 +25,14 @@ Behaviours (``do``)
     deliver it stalls.
 ``refuse_bite``
     The next time the spoon is offered the person does not take the food.
+``lunge``
+    The head moves towards the spoon (the direction from the mouth to it when the lunge
+    starts) at ``speed_mps`` — fast for a lunge, slow for leaning in — at most ``reach_m``;
+    when the face meets the spoon it stops there, pressing with ``push_n`` (the head as
+    the face's spring of ISO/TS 15066, so the plant's contact reads that force), for
+    ``duration_s`` from the start (``null``: for good), then goes back as fast.  The plant
+    tells the person the gap between the head and the spoon's bowl at every step
+    (:meth:`PersonState.advance_lunge`).
 ``caregiver_enters`` / ``caregiver_leans``
     The caregiver (``caregiver``, below) walks in to where she stands, for
     ``duration_s`` (``null``: she stays), or leans in towards the person for
@@ -74,7 +82,7 @@ PERSON_FILE = MODELS / "person.yaml"
 
 Do = Literal["press_estop", "release_estop", "ask_pause", "press_start", "turn_away",
              "leave_view", "overload", "refuse_bite", "caregiver_enters", "caregiver_leans",
-             "turn_head"]
+             "turn_head", "lunge"]
 
 #: a head turn (``turn_head``) takes this long to reach its angle, and to come back
 TURN_S = 0.5
@@ -143,8 +151,17 @@ class Behaviour:
     torque_Nm: float = 0.0
     away_m: float = 0.6
     yaw_deg: float = 0.0
+    speed_mps: float = 0.3        # lunge: the head's speed towards the spoon
+    push_n: float = 10.0          # ... the force it presses the spoon with
+    reach_m: float = 0.06         # ... the farthest it goes (the seated torso: the table)
 
     def __post_init__(self):
+        if not 0 < self.speed_mps <= 2.0:
+            raise ValueError(f"speed_mps must be within (0, 2], found {self.speed_mps}")
+        if not 0 <= self.push_n <= 200.0:
+            raise ValueError(f"push_n must be within 0..200, found {self.push_n}")
+        if not 0 < self.reach_m <= 0.3:
+            raise ValueError(f"reach_m must be within (0, 0.3], found {self.reach_m}")
         if self.duration_s is not None and not self.duration_s > 0:
             raise ValueError(f"duration_s must be > 0 (or null: for good), found {self.duration_s}")
         if not self.away_m >= 0:
@@ -258,15 +275,23 @@ class PersonState:
         self._carer_out = None        # walks out at
         self._lean = None             # (leans in at, leans back at or None)
         self._turn = None             # turn_head: (at, back at or None, yaw rad)
+        self._lunge = None            # lunge: dict(b, t, until, dir), while the head is out
+        self.lunge_s = 0.0            # ... how far it has come (m)
+        self._spoon_seen = None       # where the spoon was at the last step (world)
 
     # -- geometry ---------------------------------------------------------------
     def head_position(self, t: float) -> np.ndarray:
-        hm = self.script.head_motion
-        sway = np.asarray(hm.amplitude_m) * np.sin(2 * np.pi * t / np.asarray(hm.period_s) + self.phase)
-        pos = self.home + sway
+        if self._lunge is not None:      # a lunge holds the sway where it was at its start
+            pos = self.home + self._lunge["sway"] + self.lunge_s * self._lunge["dir"]
+        else:
+            pos = self.home + self._sway(t)
         if not self.present:
             pos = pos + np.array([self._away, 0.0, 0.0])
         return pos
+
+    def _sway(self, t: float) -> np.ndarray:
+        hm = self.script.head_motion
+        return np.asarray(hm.amplitude_m) * np.sin(2 * np.pi * t / np.asarray(hm.period_s) + self.phase)
 
     def head_yaw(self, t: float) -> float:
         """The head's turn about the vertical (rad; ``turn_head``), 0 when facing ahead."""
@@ -320,8 +345,38 @@ class PersonState:
             self.place = place
             self.visits[place] = self.visits.get(place, 0) + 1
 
+    @property
+    def lunging(self) -> bool:
+        """The head is out on a lunge (or on its way back)."""
+        return self._lunge is not None
+
+    def advance_lunge(self, t: float, gap_m: float | None, normal=None) -> None:
+        """Move the lunging head to time ``t``, ``gap_m`` (m) from the spoon's bowl now (None:
+        none in reach; ``normal``: the unit vector from the head to the bowl's nearest point):
+        forward at its speed, never further than the gap along its way plus the indentation
+        that presses with ``push_n``; back once its time is up.  (It holds the sway from its
+        start: a head leaning into a spoon does not sway through it.)"""
+        from ..plants.loadcell import FACE_STIFFNESS_N_PER_M
+
+        L = self._lunge
+        if L is None:
+            return
+        b, dt = L["b"], max(0.0, t - L["t"])
+        L["t"] = t
+        if L["until"] is not None and t >= L["until"]:
+            self.lunge_s = max(0.0, self.lunge_s - b.speed_mps * dt)
+            if self.lunge_s == 0.0:
+                self._lunge = None
+            return
+        ds = min(b.speed_mps * dt, b.reach_m - self.lunge_s)
+        if gap_m is not None:
+            cos = 1.0 if normal is None else max(0.2, float(np.dot(L["dir"], normal)))
+            ds = min(ds, (gap_m + b.push_n / FACE_STIFFNESS_N_PER_M) / cos)
+        self.lunge_s = max(0.0, self.lunge_s + ds)
+
     def step(self, t, spoon_pos, spoon_speed, spoon_loaded) -> list[str]:
         events = []
+        self._spoon_seen = np.asarray(spoon_pos, dtype=float)
         dist = float(np.linalg.norm(np.asarray(spoon_pos) - self.mouth(t)))
         for i, b in enumerate(self.script.behaviours):
             if i in self._done or any(i == j for j, _ in self._armed):
@@ -416,4 +471,10 @@ class PersonState:
             self._lean = (t, until)
         elif b.do == "turn_head":
             self._turn = (t, until, float(np.radians(b.yaw_deg)))
+        elif b.do == "lunge" and self._lunge is None:
+            d = self._spoon_seen - self.mouth(t)
+            n = float(np.linalg.norm(d))
+            if n > 1e-6:
+                self._lunge = {"b": b, "t": t, "until": until, "dir": d / n,
+                               "sway": self._sway(t)}
         return []

@@ -16,10 +16,10 @@ MOUTH = np.array([0.25, 0.0, 0.30])
 
 
 def sample(t=1.0, q=None, qd=None, drives=True, spoon=(0.10, 0.0, 0.30), speed=0.0, pitch=0.0,
-           torque=None):
+           torque=None, mouth=MOUTH):
     return Sample(t, np.zeros(4) if q is None else np.asarray(q, float),
                   np.zeros(4) if qd is None else np.asarray(qd, float), drives,
-                  np.asarray(spoon, float), speed, pitch, MOUTH,
+                  np.asarray(spoon, float), speed, pitch, np.asarray(mouth, float),
                   np.zeros(4) if torque is None else np.asarray(torque, float))
 
 
@@ -72,6 +72,29 @@ def test_p12_speed_near_the_face_and_the_keep_out_sphere():
     assert props(monitor("X5"), sample(spoon=(0.17, 0, 0.30), speed=0.05)) == []
     assert props(monitor("X2"), sample(spoon=(0.10, 0, 0.30), speed=0.5)) == []   # 0.15 m away
     assert props(monitor("X6"), sample(spoon=(0.235, 0, 0.30))) == ["P12"]          # 0.015 m
+
+
+def test_p12_keep_out_is_the_arms_a_head_coming_into_a_still_spoon_breaks_nothing():
+    def run(steps):
+        m = monitor("X6")
+        return [props(m, sample(t=0.02 * i, spoon=spoon, mouth=mouth))
+                for i, (spoon, mouth) in enumerate(steps)]
+
+    still = (0.20, 0.0, 0.30)
+    # the person lunges 40 mm at a spoon that holds still: inside the sphere, no breach
+    lunge = [(still, (0.25 - 0.006 * i, 0.0, 0.30)) for i in range(8)]
+    assert run(lunge) == [[]] * 8
+    # the arm moves the spoon into a still head's sphere: a breach once inside (16 mm)
+    push = [((0.204 + 0.005 * i, 0.0, 0.30), MOUTH) for i in range(8)]
+    assert run(push) == [[]] * 6 + [["P12"]] * 2
+    # inside, the arm withdrawing is no breach; the arm creeping in while the head lunges
+    # faster is the person's doing; the arm closing faster than the head is the arm's
+    away = [((0.24 - 0.002 * i, 0.0, 0.30), MOUTH) for i in range(4)]
+    assert run(away)[1:] == [[], [], []]
+    creep = [((0.20 + 0.0006 * i, 0.0, 0.30), (0.25 - 0.006 * i, 0.0, 0.30)) for i in range(8)]
+    assert run(creep) == [[]] * 8
+    faster = [((0.201 + 0.004 * i, 0.0, 0.30), (0.235 - 0.001 * i, 0.0, 0.30)) for i in range(5)]
+    assert run(faster) == [[]] * 3 + [["P12"]] * 2
 
 
 def test_p12_judges_the_bowls_nearest_point_and_its_speed():
