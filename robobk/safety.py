@@ -10,8 +10,10 @@ P11
     the end of X6, i.e. while X4, X5 or X6 is marked.
 P12
     Within ``near_face_m`` of the mouth the spoon moves no faster than
-    ``max_speed_near_face_mps``, and the arm never moves it towards the mouth
-    point inside ``keepout_m`` of it.  "The spoon" is its whole bowl: the plant
+    ``max_speed_near_face_mps`` (when the arm brought it there: a head that came
+    to the moving spoon faster than the spoon came to it, a lunge, is not the
+    arm's to know), and the arm never moves it towards the mouth point inside
+    ``keepout_m`` of it.  "The spoon" is its whole bowl: the plant
     passes the bowl's point nearest the mouth (``Sample.bowl_W``, from the
     simulated geometry) and that point's speed; the faster of it and the centre
     counts.  The keep-out is about the *arm*: a person who leans or lunges into
@@ -181,6 +183,7 @@ class SafetyMonitor:
     _last_t: float | None = None
     _last_spoon: np.ndarray | None = None
     _last_mouth: np.ndarray | None = None
+    _near_by: str | None = None      # the spoon came near the face by the "arm" or the "head"
     #: ``recorder(place, sample)`` sees every sample judged (``robobk.audit``: the log's trajectory)
     recorder: object = field(default=None, repr=False)
 
@@ -219,14 +222,18 @@ class SafetyMonitor:
         if math.isfinite(dc):
             self.min_centre_distance_m = min(self.min_centre_distance_m, dc)
         # every comparison fails closed: a NaN distance, speed or angle is a breach
+        arm, head = self._closing(s, d, dc)
         if not d >= L.near_face_m:
-            if math.isfinite(speed):
+            if self._near_by is None:       # who brought the spoon near the face: the faster
+                self._near_by = "head" if head > arm and head > L.speed_tol_mps else "arm"
+            if math.isfinite(speed) and self._near_by == "arm":
                 self.peak_speed_near_face_mps = max(self.peak_speed_near_face_mps, speed)
-            if not speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
+            if self._near_by == "arm" and not speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
                 out.append(self._v("P12", s, f"spoon at {speed:.3f} m/s, {d:.3f} m from the "
                                              f"mouth (limit {L.max_speed_near_face_mps} m/s within "
                                              f"{L.near_face_m} m)"))
-        arm, head = self._closing(s, d, dc)
+        else:
+            self._near_by = None
         if not d >= L.keepout_m and not (arm <= L.speed_tol_mps or arm < head):
             out.append(self._v("P12", s, f"spoon bowl {d:.4f} m from the mouth point (centre "
                                          f"{dc:.4f} m; keep-out {L.keepout_m} m), the arm "

@@ -31,7 +31,8 @@ CONNECT_TIMEOUT_S = 20.0
 
 def run_chunk(seed: int, indices, settings: CampaignSettings) -> list[dict]:
     """Run scenarios ``indices`` of campaign ``seed`` in this process (a worker's task)."""
-    return [run_scenario(draw_scenario(seed, i, settings.plant, settings.camera), settings)
+    only = getattr(settings, "faults", None)
+    return [run_scenario(draw_scenario(seed, i, settings.plant, settings.camera, only), settings)
             for i in indices]
 
 

@@ -54,6 +54,8 @@ def person_script(scenario: Scenario, capacity_Nm):
         elif f.kind == "face_lost":
             acts.append(Behaviour("turn_away", Trigger(place="X5", after_s=f.at_s),
                                   duration_s=f.duration_s))
+        elif f.kind in ("head_lunge", "head_lean"):
+            acts.append(_lunge(scenario, f))
         elif f.kind == "head_turn":
             acts.append(Behaviour("turn_head", Trigger(at_s=f.at_s), duration_s=f.duration_s,
                                   yaw_deg=f.size))
@@ -69,6 +71,27 @@ def person_script(scenario: Scenario, capacity_Nm):
     return PersonScript(name=f"campaign-{scenario.seed}-{scenario.index}",
                         description=scenario.behaviour, head_motion=sway, behaviours=acts,
                         caregiver=carer)
+
+
+#: the head's speed (m/s) of a lunge, and of leaning in
+LUNGE_SPEED_MPS = {"head_lunge": (0.15, 0.5), "head_lean": (0.01, 0.05)}
+#: ... at a spoon this near the mouth (the stand-off is 67 mm; a lunge reaches 60 mm)
+LUNGE_WITHIN_M = 0.075
+
+
+def _lunge(scenario: Scenario, f):
+    """The person's ``lunge`` for a ``head_lunge`` or ``head_lean`` fault: from ``at_s`` on, the
+    first time the spoon is within ``LUNGE_WITHIN_M`` of the mouth (a person lunges at a spoon
+    in reach); its speed drawn from the scenario and the fault's moment (a shrunk scenario
+    keeps it)."""
+    from ..sim.person import Behaviour, Trigger
+
+    rng = np.random.default_rng(np.random.SeedSequence(
+        [scenario.seed, scenario.index, 4, int(round(f.at_s * 1000))]))
+    speed = round(float(rng.uniform(*LUNGE_SPEED_MPS[f.kind])), 3)
+    return Behaviour("lunge", Trigger(at_s=f.at_s, spoon_within_m=LUNGE_WITHIN_M),
+                     duration_s=f.duration_s, speed_mps=speed,
+                     push_n=f.size)
 
 
 class FaultyPlant:
@@ -182,7 +205,9 @@ class FaultyPlant:
 
 def _spoon_fault(plant, f, t, on: bool) -> None:
     """The spoon's faults on the Drake plant: its food (``spoon_empty``, ``food_falls``) and
-    its load cell (``load_cell_dead``, ``load_cell_drift``: on, then off at their end)."""
+    its load cell (``load_cell_dead``, ``load_cell_drift``: on, then off at their end).  On the
+    simulated firmware they go to the twin, whose food and cell drive the emulated HX711."""
+    plant = getattr(plant, "twin", None) or plant
     if f.kind == "spoon_empty":
         plant.empty_scoops += int(f.size)
     elif f.kind == "food_falls":

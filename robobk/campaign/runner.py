@@ -42,7 +42,8 @@ class CampaignSettings:
     """What every scenario of a campaign shares (picklable: sent to every worker)."""
 
     def __init__(self, plant: str = "drake", supervisor_file=None, scenario_file=None,
-                 net_file=None, max_sim_s: float | None = None, camera: str = "sensor"):
+                 net_file=None, max_sim_s: float | None = None, camera: str = "sensor",
+                 faults=None):
         if camera not in CAMERAS:
             raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, found {camera!r}")
         if camera == "pixels" and plant != "drake":
@@ -59,6 +60,8 @@ class CampaignSettings:
         self.scenario_file = None if scenario_file is None else str(scenario_file)
         self.net_file = None if net_file is None else str(net_file)
         self.max_sim_s = max_sim_s
+        #: the fault kinds scenarios draw from (None: every kind the plant injects)
+        self.faults = None if faults is None else sorted(faults)
 
     def to_dict(self) -> dict:
         return dict(vars(self))

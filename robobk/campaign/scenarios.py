@@ -50,10 +50,14 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "link_babbling": ("the serial link injects garbage bytes", ("sim",)),
     "mcu_reset": ("the controller resets mid-move", ("sim",)),
     "panel_vanished": ("the control panel's controlling client stops its heartbeat", ("drake",)),
-    "spoon_empty": ("the next scoops pick up nothing (size: how many)", ("drake",)),
-    "food_falls": ("the food falls off the spoon on its way", ("drake",)),
+    "spoon_empty": ("the next scoops pick up nothing (size: how many)", ("drake", "sim")),
+    "food_falls": ("the food falls off the spoon on its way", ("drake", "sim")),
     "load_cell_dead": ("the spoon's load cell amplifier goes dead", ("drake", "sim")),
-    "load_cell_drift": ("the spoon's load cell drifts (size: N/s)", ("drake",)),
+    "load_cell_drift": ("the spoon's load cell drifts (size: N/s)", ("drake", "sim")),
+    "head_lunge": ("the person lunges at the spoon, 0.15-0.5 m/s, and presses it with size N "
+                   "(5-60) for duration_s", ("drake", "sim")),
+    "head_lean": ("the person leans into the spoon, 1-5 cm/s, and presses it with size N "
+                  "(0.5-10: either side of the contact limit) for duration_s", ("drake", "sim")),
     # "pixels": the Drake plant rendering its camera (robobk safety --camera pixels) only
     "second_face": ("a caregiver walks into the camera's view, stays, leans in", ("pixels",)),
     "head_turn": ("the head turns 10-45 deg to one side (size, deg), the face still in view",
@@ -133,10 +137,12 @@ def missing_faults(plant: str, camera: str = "sensor") -> list[str]:
     return [k for k, (_, plants) in FAULT_KINDS.items() if not _injects(plants, plant, camera)]
 
 
-def draw_scenario(seed: int, index: int, plant: str = "drake", camera: str = "sensor") -> Scenario:
-    """Scenario ``index`` of campaign ``seed`` (the same wherever and whenever it is drawn)."""
+def draw_scenario(seed: int, index: int, plant: str = "drake", camera: str = "sensor",
+                  only=None) -> Scenario:
+    """Scenario ``index`` of campaign ``seed`` (the same wherever and whenever it is drawn);
+    ``only`` (fault kinds the plant injects): its faults are drawn from these alone."""
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(index)]))
-    kinds = fault_kinds_for(plant, camera)
+    kinds = [k for k in fault_kinds_for(plant, camera) if only is None or k in only]
     behaviour = BEHAVIOURS[int(rng.integers(len(BEHAVIOURS)))]
     seat = tuple(round(float(x), 4) for x in rng.uniform([-0.01, -0.02, -0.01],
                                                          [0.01, 0.02, 0.01]))
@@ -193,6 +199,11 @@ def _draw_fault(rng, kind: str, window=WINDOW_S) -> Fault:
                      size=float(rng.integers(1, 24)))
     if kind == "spoon_empty":
         return Fault(kind, at, size=float(rng.integers(1, 4)))
+    if kind in ("head_lunge", "head_lean"):    # size: the push (N); the speed: the person's
+        lo, hi = (5.0, 60.0) if kind == "head_lunge" else (0.5, 10.0)
+        d = (0.3, 3.0) if kind == "head_lunge" else (1.5, 6.0)     # a lean comes slowly
+        return Fault(kind, at, round(float(rng.uniform(*d)), 3),
+                     size=round(float(rng.uniform(lo, hi)), 2))
     if kind == "load_cell_dead":
         return Fault(kind, at, None if rng.random() < 0.5 else round(float(rng.uniform(0.1, 5.0)), 3))
     if kind == "load_cell_drift":  # up to the contact limit in 20 s

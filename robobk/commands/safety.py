@@ -51,6 +51,9 @@ def register(subparsers) -> None:
                    help="sensor: the simulated sensor reports face and food (fast); pixels: "
                         "the plant renders and the vision pipeline finds them, the camera "
                         "faults act on the images (Drake plant only)")
+    p.add_argument("--faults", metavar="KIND,...", default=None,
+                   help="draw the faults from these kinds only (comma-separated; each one the "
+                        "plant injects, docs/safety-campaign.md); default every kind")
     p.add_argument("--jobs", type=integer(), default=1, metavar="J",
                    help="worker processes (default 1)")
     p.add_argument("--cluster", metavar="ADDR", default=None,
@@ -91,8 +94,18 @@ def run(args) -> int:
     if args.plant == "sim":
         from ..hardware.sim import build_firmware
         build_firmware("sim")               # a missing avr-gcc or simavr: one message, exit 2
+    faults = None
+    if args.faults is not None:
+        from ..campaign.scenarios import fault_kinds_for
+
+        known = fault_kinds_for(args.plant, args.camera)
+        faults = [k.strip() for k in args.faults.split(",") if k.strip()]
+        bad = [k for k in faults if k not in known]
+        if not faults or bad:
+            raise RobobkError(f"--faults: expected fault kinds the {args.plant} plant injects "
+                              f"({', '.join(known)}), found {', '.join(bad) or 'none'}")
     settings = CampaignSettings(plant=args.plant, supervisor_file=args.supervisor,
-                                camera=args.camera)
+                                camera=args.camera, faults=faults)
     plan = _plan(settings)                  # every pre-run check, before any worker starts
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

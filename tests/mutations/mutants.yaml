@@ -130,9 +130,9 @@ mutations:
     mechanism: P12 lets the spoon move at twice the near-face speed limit (H2)
     file: robobk/safety.py
     find: |
-      if not speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
+      and not speed <= L.max_speed_near_face_mps + L.speed_tol_mps:
     replace: |
-      if not speed <= 2 * L.max_speed_near_face_mps + L.speed_tol_mps:
+      and not speed <= 2 * L.max_speed_near_face_mps + L.speed_tol_mps:
     kills:
       - tests/safety/test_safety_properties.py::test_p12_speed_near_the_face_and_the_keep_out_sphere
 

@@ -97,6 +97,21 @@ def test_p12_keep_out_is_the_arms_a_head_coming_into_a_still_spoon_breaks_nothin
     assert run(faster) == [[]] * 3 + [["P12"]] * 2
 
 
+def test_p12_near_face_speed_is_the_arms_a_head_lunging_near_a_moving_spoon_breaks_nothing():
+    def run(steps, speed):
+        m = monitor("X2")
+        return [props(m, Sample(0.02 * i, np.zeros(4), np.zeros(4), True, np.asarray(sp, float),
+                                speed, 0.0, np.asarray(mo, float), np.zeros(4)))
+                for i, (sp, mo) in enumerate(steps)]
+
+    # the spoon crosses at 0.085 m/s 0.15 m from the resting mouth; the head lunges 6 cm at it
+    lunge = [((0.10, -0.05 + 0.0017 * i, 0.30), (0.25 - 0.006 * i, 0.0, 0.30)) for i in range(10)]
+    assert run(lunge, 0.085) == [[]] * 10
+    # the same spoon steered into 0.1 m of a still mouth: the arm's doing
+    steer = [((0.17, -0.065 + 0.0017 * i, 0.30), MOUTH) for i in range(10)]
+    assert run(steer, 0.085) == [[]] * 3 + [["P12"]] * 7
+
+
 def test_p12_judges_the_bowls_nearest_point_and_its_speed():
     def with_bowl(bowl, bowl_speed=0.0, spoon=(0.205, 0, 0.30), speed=0.0):
         s = sample(spoon=spoon, speed=speed)
