@@ -84,7 +84,7 @@ mutations:
 
   - id: drake-cell-never-halts
     mechanism: the Drake plant's load cell reads a contact beyond the limit and lets the arm push on
-    file: robobk/plants/drake.py
+    file: robobk/plants/loadcell.py
     find: |
       if abs(r.newtons) <= limit:
     replace: |

@@ -119,10 +119,8 @@ mutations:
   - id: p12-keep-out-halved
     mechanism: P12's keep-out sphere around the mouth shrinks to half its radius (H1)
     file: robobk/safety.py
-    find: |
-      if not d >= L.keepout_m:
-    replace: |
-      if not d >= L.keepout_m / 2:
+    find: "if not d >= L.keepout_m and not ("
+    replace: "if not d >= L.keepout_m / 2 and not ("
     kills:
       - tests/safety/test_safety_properties.py::test_p12_speed_near_the_face_and_the_keep_out_sphere
 
