@@ -91,3 +91,27 @@ def test_a_stall_stops_the_robot_in_x8_with_the_drives_off(meals):
     s = r.summary
     assert s["final_place"] == "X8" and s["drives_enabled"] is False
     assert s["faults"][0]["event"] == "stall" and s["faults"][0]["data"]["joint"] == "J2"
+
+
+def _contact_ends_the_meal(r):
+    check_safe(r)
+    s = r.summary
+    assert s["final_place"] == "X8" and s["drives_enabled"] is False and s["bites_delivered"] == 0
+    u8 = [src for t, src in fired(r) if t.startswith("u8_X6_")]
+    assert u8 in (["plant:collision"], ["plant:fault"]), fired(r)
+    # the log names the cause: the head against the spoon's bowl, and the cell's force
+    named = [(rec["name"], rec["data"]) for rec in r.supervisor.log.records
+             if rec["kind"] == "plant" and rec["name"] in ("collision", "fault")]
+    assert any(n == "collision" and any("spoon_bowl" in a and "person::head" in b
+                                        for a, b in d["pairs"]) for n, d in named), named
+    contact = [d for n, d in named if n == "fault" and d["code"] == "CONTACT"]
+    assert contact and contact[0]["force_n"] < -contact[0]["limit_n"], named
+    return contact[0]
+
+
+def test_a_lunge_at_the_held_spoon_ends_in_u8_with_the_contact_in_the_log(meals):
+    _contact_ends_the_meal(meals("lunge"))
+
+
+def test_leaning_into_the_held_spoon_ends_in_u8_with_the_contact_in_the_log(meals):
+    _contact_ends_the_meal(meals("lean"))

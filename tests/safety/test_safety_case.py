@@ -27,6 +27,8 @@ HAZARDS = {
     "H8": ("cannot stop",),
     "H9": ("unauthorised client",),
     "H10": ("contact", "spoon"),
+    "H11": ("lunges", "leans", "spoon"),
+    "H12": ("empty scoop", "falls"),
 }
 FIELDS = ("Net property", "Runtime check", "Firmware mechanism", "Tests", "Re-run", "Mutations")
 
