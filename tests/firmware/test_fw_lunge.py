@@ -65,13 +65,28 @@ def test_an_empty_scoop_on_the_firmware_is_weighed_and_made_again(serial):
     assert meal.scoops == 2                            # the empty one, then the loaded one
 
 
+def _to(serial, q, scale=1.0):
+    serial.move(trapezoid(np.array(serial.joint_state().q), q, serial.arm, scale))
+    serial.advance(0.05)
+    while serial.joint_state().moving:
+        serial.advance(0.05)
+        serial.events()
+
+
 def test_a_lunge_at_the_held_spoon_is_the_firmwares_contact_halt(serial):
     from robobk.kinematics import inverse
+    from robobk.safety import SafetyMonitor
 
-    twin = serial.twin
-    target = twin._mouth_W0 + np.array([-0.067, 0.0, 0.0])     # the stand-off
-    q = np.array(inverse(target, 0.0, twin.scenario.feeding.elbow, serial.arm), float)
-    serial.move(trapezoid(np.array(serial.joint_state().q), q, serial.arm))
+    twin, arm = serial.twin, serial.arm
+
+    def at(off):
+        target = twin._mouth_W0 + np.array([-off, 0.0, 0.0])
+        return np.array(inverse(target, 0.0, twin.scenario.feeding.elbow, arm), float)
+
+    _to(serial, at(0.13))                          # in front of the face, out of its 0.1 m
+    # the twin's monitor judges from here (the test's own moves so far were not governed)
+    twin.monitor = SafetyMonitor(twin._limits, arm.lower, arm.upper, arm.torque_capacity)
+    serial.move(trapezoid(np.array(serial.joint_state().q), at(0.067), arm, 0.05))  # the stand-off
     onset = contact = fault = None
     t_end = serial.now() + 30.0
     while serial.now() < t_end and fault is None:
