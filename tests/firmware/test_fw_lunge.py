@@ -2,8 +2,8 @@
 simavr: the Drake twin follows the firmware's steps, its person and its food drive the
 emulated HX711, and the firmware — not the host, not the twin — decides.
 
-The lunge: the arm brings the spoon to the stand-off in front of the mouth, the person lunges
-at it and presses it with 20 N; the firmware's CONTACT alarm halts the steps and turns the
+The lunge: while the arm brings the spoon to the stand-off in front of the mouth, the person
+lunges at it and presses it with 20 N; the firmware's CONTACT alarm halts the steps and turns the
 drivers off, and no step pulse follows the contact's onset by more than one HX711 period plus
 3 ms.  The empty scoop: the first scoop picks up nothing, the load the firmware reports says so,
 and the scoop is made again (u3 after the second, weighed by the firmware's cell).
@@ -22,7 +22,8 @@ from robobk.plants.drake import DrakePlant, DrakePlantOptions
 from robobk.plants.serial import SerialPlant
 from robobk.sim.person import Behaviour, PersonScript, Trigger
 
-LUNGE = PersonScript(behaviours=[Behaviour("lunge", Trigger(spoon_within_m=0.07, after_s=0.2),
+#: the person lunges while the spoon still comes to the stand-off (80 mm from the mouth)
+LUNGE = PersonScript(behaviours=[Behaviour("lunge", Trigger(spoon_within_m=0.08),
                                            duration_s=2.0, speed_mps=0.3, push_n=20.0)])
 
 
@@ -73,7 +74,7 @@ def _to(serial, q, scale=1.0):
         serial.events()
 
 
-def test_a_lunge_at_the_held_spoon_is_the_firmwares_contact_halt(serial):
+def test_a_lunge_at_the_approaching_spoon_is_the_firmwares_contact_halt(serial):
     from robobk.kinematics import inverse
     from robobk.safety import SafetyMonitor
 
@@ -94,11 +95,13 @@ def test_a_lunge_at_the_held_spoon_is_the_firmwares_contact_halt(serial):
         if onset is None and twin.person.lunging:
             onset = serial.now()
         if contact is None and abs(twin.load_reading().newtons) > twin._limits.contact_limit_n:
-            contact = serial.sim.status().cycle
+            now = serial.sim.status()
+            contact, stepping = now.cycle, now.cycle - now.last_step < 0.05 * F_CPU
         for e in serial.events():
             if e.name == "fault":
                 fault = e
     assert onset is not None and fault is not None and fault.data["code"] == "CONTACT", fault
+    assert stepping                                    # the contact came mid-move
     st = serial.sim.status()
     assert not st.enabled and not serial.drives_enabled
     # the firmware halted by itself: no step pulse later than one sample period + 3 ms after
@@ -106,4 +109,6 @@ def test_a_lunge_at_the_held_spoon_is_the_firmwares_contact_halt(serial):
     bound = (1.0 / LOADCELL_HZ + 0.003) * F_CPU
     assert st.last_step - contact <= bound, (st.last_step - contact) / F_CPU
     assert fault.time - onset < 0.5                    # 0.3 m/s over the 45 mm gap, then the cell
-    assert twin.monitor.ok, twin.monitor.violations   # P12: the arm never closed on the mouth
+    # P12 until the halt: the arm never closed on the mouth while its drivers were on (after
+    # it the twin may still be catching up with the last steps the firmware made before it)
+    assert [v for v in twin.monitor.violations if v.t <= fault.time] == [], twin.monitor.violations

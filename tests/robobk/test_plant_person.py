@@ -39,6 +39,10 @@ def test_the_default_and_every_shipped_script_load():
      "line 3", "duration_s must be > 0"),
     ("person:\n  behaviours:\n    - do: leave_view\n      when: {at_s: 1.0}\n      away_m: -0.5\n",
      "line 3", "away_m must be >= 0"),
+    ("person:\n  behaviours:\n    - do: lunge\n      when: {at_s: 1.0}\n      speed_mps: 0\n",
+     "line 3", "speed_mps must be within (0, 2]"),
+    ("person:\n  behaviours:\n    - do: lunge\n      when: {at_s: 1.0}\n      push_n: 500\n",
+     "line 3", "push_n must be within 0..200"),
 ])
 def test_a_bad_script_names_file_and_line(tmp_path, body, line, what):
     p = tmp_path / "p.yaml"
