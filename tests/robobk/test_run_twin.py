@@ -58,13 +58,21 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_detected_mouth(monkeypatc
         return a
 
     def run(sup, until, max_time, **kwargs):
+        from robobk.kinematics import inverse, spoon_pitch
+        from robobk.motion import trapezoid
+
         twin, meal = StandInArm.made[-1].twin, seen["asm"].meal
         twin.advance(0.1)
         seen["before"] = [e.data["property"] for e in twin.events() if e.name == "safety_violation"]
-        # the camera places the mouth 5 mm from the spoon: the real person is right there,
-        # while the twin's simulated one has left the view
-        meal.mouth = np.asarray(twin.spoon_W) + [0.005, 0.0, 0.0]
-        twin.advance(0.1)
+        # the camera places the mouth 40 mm in front of the spoon: the real person is right
+        # there, while the twin's simulated one has left the view; the arm then moves the
+        # spoon 35 mm towards it, into P12's keep-out sphere (the arm's doing)
+        spoon = np.asarray(twin.spoon_W, float)
+        meal.mouth = spoon + [0.04, 0.0, 0.0]
+        q1 = inverse(spoon + [0.035, 0.0, 0.0], float(spoon_pitch(twin.q)),
+                     twin.scenario.feeding.elbow, twin.arm)
+        twin.move(trapezoid(twin.q, q1, twin.arm))
+        twin.advance(1.5)
         seen["after"] = [e.data["property"] for e in twin.events() if e.name == "safety_violation"]
         return False
 
