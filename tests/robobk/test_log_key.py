@@ -226,8 +226,9 @@ def _meal_records(speed=0.2):
     rec = TrajectoryRecorder(log, mon)
     mon.place = "X5"
     for i, (d, v) in enumerate([(0.3, 0.2), (0.08, speed), (0.07, speed), (0.3, 0.0)]):
-        mon.check(Sample(0.1 * i, np.zeros(4), np.zeros(4), True, np.zeros(3), v, 0.0,
-                         np.array([d, 0, 0]), np.zeros(4)))
+        # the arm brings the spoon to ``d`` of the mouth (P12 judges the arm's own motion)
+        mon.check(Sample(0.1 * i, np.zeros(4), np.zeros(4), True, np.array([0.3 - d, 0, 0]), v,
+                         0.0, np.array([0.3, 0, 0]), np.zeros(4)))
     rec.finish(0.4)
     log.write("end", 0.4, marking={}, fired=0)
     return log.records

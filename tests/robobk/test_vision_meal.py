@@ -96,8 +96,16 @@ def test_the_twin_of_a_real_arm_judges_p12_against_the_mouth_it_is_given():
     plant.set_camera(False)
     plant.advance(0.1)
     assert not [e for e in plant.events() if e.name == "safety_violation"]
-    spoon = plant.spoon_W
-    plant.mouth_source = lambda: spoon + [0.005, 0.0, 0.0]    # a detected mouth 5 mm off the spoon
+    from robobk.kinematics import inverse, spoon_pitch
+    from robobk.motion import trapezoid
+
+    spoon = np.asarray(plant.spoon_W, float)
+    plant.mouth_source = lambda: spoon + [0.04, 0.0, -0.02]   # a detected mouth 45 mm ahead
     plant.advance(0.1)
+    assert not [e for e in plant.events() if e.name == "safety_violation"]   # the person came
+    q1 = inverse(spoon + [0.035, 0.0, -0.02], float(spoon_pitch(plant.q)),
+                 plant.scenario.feeding.elbow, plant.arm)
+    plant.move(trapezoid(plant.q, q1, plant.arm))             # the arm towards it
+    plant.advance(1.5)
     hits = [e.data["property"] for e in plant.events() if e.name == "safety_violation"]
     assert "P12" in hits
