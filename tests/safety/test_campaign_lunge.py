@@ -58,3 +58,14 @@ def test_the_spoon_faults_on_the_simulated_firmware_go_to_its_twin():
     assert s.twin.empty_scoops == 2 and s.twin.drop_food
     assert s.twin.cell.drift_n_per_s == 0.1 and s.twin.cell.drift_from_s == 2.0
     assert not hasattr(s, "empty_scoops")
+
+
+def test_a_fault_kind_the_plant_does_not_inject_is_refused_before_anything_runs(tmp_path, capsys):
+    from robobk.cli import main
+
+    for bad in ("nope", "head_lunge,host_hang", ","):
+        code = main(["safety", "--faults", bad, "--scenarios", "1", "--out", str(tmp_path)])
+        err = capsys.readouterr().err
+        assert code == 2 and "--faults: expected fault kinds the drake plant injects" in err, err
+        assert "Traceback" not in err
+    assert not (tmp_path / "summary.json").exists()
