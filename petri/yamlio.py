@@ -17,11 +17,8 @@ Examples
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+import sys
 from pathlib import Path
-from typing import Any
-
-import yaml
 
 from . import limits as L
 from .errors import NetFileError
@@ -29,7 +26,32 @@ from .errors import NetFileError
 __all__ = ["YamlDoc", "load_yaml", "load_yaml_text", "type_name", "yaml11_surprise"]
 
 
-def type_name(value: Any) -> str:
+#: PyYAML's reader compiles this class (every character YAML refuses) when it is imported; over
+#: the whole of Unicode, Python's regex compiler takes a third of a small check's time on it.
+_YAML_NON_PRINTABLE = "[^\x09\x0A\x0D\x20-\x7E\x85\xA0-\uD7FF\uE000-\uFFFD\U00010000-\U0010ffff]"
+#: The same set written as the characters it holds (its complement in Unicode): a few ranges,
+#: compiled in a fraction of that time (the same matches: tests/petri/test_yamlio_fast.py).
+_NON_PRINTABLE = "[\x00-\x08\x0B\x0C\x0E-\x1F\x7F-\x84\x86-\x9F\uD800-\uDFFF\uFFFE\uFFFF]"
+
+
+def _import_yaml():
+    """Import PyYAML with its reader's pattern already compiled (as :data:`_NON_PRINTABLE`,
+    placed in :mod:`re`'s cache under PyYAML's pattern, which PyYAML's ``re.compile`` then
+    finds).  Where the cache is not the one of CPython 3.11-3.13 nothing is placed and PyYAML
+    compiles its own pattern, only more slowly."""
+    if "yaml" not in sys.modules:
+        cache = getattr(re, "_cache", None)
+        if isinstance(cache, dict):
+            cache.setdefault((str, _YAML_NON_PRINTABLE, 0), re.compile(_NON_PRINTABLE))
+    import yaml
+
+    return yaml
+
+
+yaml = _import_yaml()
+
+
+def type_name(value) -> str:
     """A reader's name for the type of a YAML value (for error messages)."""
     if value is None:
         return "null"
@@ -48,13 +70,25 @@ def type_name(value: Any) -> str:
     return type(value).__name__
 
 
-@dataclass
 class YamlDoc:
     """Plain data read from a YAML file plus the line of every key path."""
 
-    data: Any
-    file: str | None
-    lines: dict[tuple, int] = field(default_factory=dict)
+    __slots__ = ("data", "file", "lines")
+
+    def __init__(self, data, file: str | None, lines: dict | None = None):
+        self.data = data
+        self.file = file
+        self.lines = {} if lines is None else lines
+
+    def __repr__(self):
+        return f"YamlDoc(data={self.data!r}, file={self.file!r}, lines={self.lines!r})"
+
+    def __eq__(self, other):
+        if type(other) is not YamlDoc:
+            return NotImplemented
+        return (self.data, self.file, self.lines) == (other.data, other.file, other.lines)
+
+    __hash__ = None
 
     def line(self, path: tuple) -> int | None:
         """Line (1-based) of the value at ``path``, or of its nearest parent."""
@@ -93,11 +127,11 @@ def load_yaml(path, max_bytes: int = L.MAX_FILE_BYTES, max_nodes: int = L.MAX_YA
     return load_yaml_text(text, str(p), max_nodes)
 
 
-class _BoundedLoader(yaml.SafeLoader):
-    """PyYAML's safe loader, counting aliases and nesting while it composes."""
+class _Counting:
+    """Composing with PyYAML's composer, counting aliases and nesting as it goes."""
 
     def __init__(self, stream, file):
-        super().__init__(stream)
+        self._init_parts(stream)
         self._file = file
         self._depth = 0
         self._aliases = 0
@@ -126,6 +160,27 @@ class _BoundedLoader(yaml.SafeLoader):
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
+
+
+if getattr(yaml, "__with_libyaml__", False):
+    from yaml._yaml import CParser as _CParser
+
+    class _BoundedLoader(_Counting, yaml.composer.Composer, _CParser,
+                         yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+        """libyaml's scanner and parser (PyYAML's C extension) under PyYAML's composer, which
+        counts (the C composer cannot): the events come from C, the nodes are made here."""
+
+        def _init_parts(self, stream):
+            _CParser.__init__(self, stream)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+else:  # pragma: no cover - PyYAML built without libyaml: all in Python
+    class _BoundedLoader(_Counting, yaml.SafeLoader):
+        """PyYAML's safe loader, counting aliases and nesting while it composes."""
+
+        def _init_parts(self, stream):
+            yaml.SafeLoader.__init__(self, stream)
 
 
 def load_yaml_text(text: str, file: str | None = None, max_nodes: int = L.MAX_YAML_NODES) -> YamlDoc:
@@ -187,7 +242,7 @@ _OCTAL = re.compile(r"[-+]?0(o|[0-7_]+$)")
 
 def yaml11_surprise(node):
     """What YAML 1.1 would silently make of a plain scalar, or ``None`` when it reads plainly."""
-    if not isinstance(node, yaml.ScalarNode) or node.style is not None:
+    if not isinstance(node, yaml.ScalarNode) or node.style:  # plain: None, or "" from libyaml
         return None
     v = node.value
     if node.tag in (_INT_TAG, _FLOAT_TAG):
