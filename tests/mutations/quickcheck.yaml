@@ -28,3 +28,11 @@ mutations:
     kills:
       - tests/petri/test_quick.py::test_plain_agrees_with_the_explicit_search
       - tests/petri/test_quick.py::test_plain_search_equals_the_compiled_one[Philosophers-PT-000005]
+
+  - id: yaml-reader-substitute-pattern-misses-del
+    mechanism: PyYAML's reader, given the small equivalent of its pattern, lets the DEL character through
+    file: petri/yamlio.py
+    find: '\x7F-\x84'
+    replace: '\x80-\x84'
+    kills:
+      - tests/petri/test_yamlio_fast.py::test_substitute_pattern_finds_the_same_characters_as_pyyamls

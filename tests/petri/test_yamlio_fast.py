@@ -14,9 +14,10 @@ ALL = "".join(map(chr, range(0x110000)))
 
 
 def test_substitute_pattern_finds_the_same_characters_as_pyyamls():
-    # every code point, surrogates included: the same positions, the same characters
-    ours = [m.start() for m in re.compile(_NON_PRINTABLE).finditer(ALL)]
-    theirs = [m.start() for m in re.compile(_YAML_NON_PRINTABLE).finditer(ALL)]
+    # every code point, surrogates included: the same positions.  re.UNICODE (the default for
+    # text) makes another cache key: PyYAML's pattern itself is compiled, not the substitute
+    ours = [m.start() for m in re.compile(_NON_PRINTABLE, re.UNICODE).finditer(ALL)]
+    theirs = [m.start() for m in re.compile(_YAML_NON_PRINTABLE, re.UNICODE).finditer(ALL)]
     assert ours == theirs and len(ours) > 2000
 
 
