@@ -25,7 +25,6 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
 from collections.abc import Iterable, Mapping, Sequence  # not typing: a tenth of the import time
@@ -48,16 +47,48 @@ def _freeze_arcs(arcs) -> tuple[tuple[str, int], ...]:
     return tuple(items)
 
 
-@dataclass(frozen=True)
-class Timeout:
+class _Record:
+    """An immutable record of named fields, compared and hashed by value, with the ``repr``
+    of a frozen dataclass.  Written out rather than made by :mod:`dataclasses`, whose import
+    and generated code took a tenth of a small ``robobk check``."""
+
+    __slots__ = ()
+    _fields: tuple = ()
+
+    def _values(self):
+        d = self.__dict__
+        return tuple(d[f] for f in self._fields)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name):
+        raise AttributeError(f"cannot delete field {name!r}")
+
+    def __eq__(self, other):
+        if other.__class__ is self.__class__:
+            return self._values() == other._values()
+        return NotImplemented
+
+    def __hash__(self):
+        return hash(self._values())
+
+    def __repr__(self):
+        d = self.__dict__
+        return f"{type(self).__qualname__}({', '.join(f'{f}={d[f]!r}' for f in self._fields)})"
+
+
+class Timeout(_Record):
     """A timer bound to a place: after ``seconds`` in the place, emit ``signal``."""
 
-    seconds: float
-    signal: str
+    _fields = ("seconds", "signal")
+
+    def __init__(self, seconds: float, signal: str):
+        d = self.__dict__
+        d["seconds"], d["signal"] = seconds, signal
 
 
-@dataclass(frozen=True)
-class Place:
+class Place(_Record):
     """A place.
 
     Parameters
@@ -75,15 +106,16 @@ class Place:
         Optional timer an interpreter arms while the place is marked.
     """
 
-    name: str
-    capacity: int | None = None
-    description: str = ""
-    action: str | None = None
-    timeout: Timeout | None = None
+    _fields = ("name", "capacity", "description", "action", "timeout")
+
+    def __init__(self, name: str, capacity: int | None = None, description: str = "",
+                 action: str | None = None, timeout: Timeout | None = None):
+        d = self.__dict__
+        d["name"], d["capacity"], d["description"] = name, capacity, description
+        d["action"], d["timeout"] = action, timeout
 
 
-@dataclass(frozen=True)
-class Transition:
+class Transition(_Record):
     """A transition with its arcs.
 
     Parameters
@@ -102,16 +134,16 @@ class Transition:
         Free text for reports.
     """
 
-    name: str
-    label: str | None = None
-    inputs: object = ()  # a mapping or an iterable of arcs; a tuple of (place, weight) once made
-    outputs: object = ()
-    inhibitors: object = ()
-    description: str = ""
+    _fields = ("name", "label", "inputs", "outputs", "inhibitors", "description")
 
-    def __post_init__(self):
-        for attr in ("inputs", "outputs", "inhibitors"):
-            object.__setattr__(self, attr, _freeze_arcs(getattr(self, attr)))
+    def __init__(self, name: str, label: str | None = None, inputs=(), outputs=(), inhibitors=(),
+                 description: str = ""):
+        # inputs, outputs, inhibitors: a mapping or an iterable of arcs; a tuple of
+        # (place, weight) once made
+        d = self.__dict__
+        d["name"], d["label"] = name, label
+        d["inputs"], d["outputs"] = _freeze_arcs(inputs), _freeze_arcs(outputs)
+        d["inhibitors"], d["description"] = _freeze_arcs(inhibitors), description
 
     @property
     def signal(self) -> str:
@@ -119,7 +151,6 @@ class Transition:
         return self.label if self.label is not None else self.name
 
 
-@dataclass(frozen=True, eq=False)
 class Net:
     """An immutable P/T net with capacities, inhibitor arcs and labels.
 
@@ -132,19 +163,21 @@ class Net:
     (0 for none).
     """
 
-    name: str
-    places: tuple[Place, ...]
-    transitions: tuple[Transition, ...]
-    initial: Mapping[str, int] = field(default_factory=dict)
-    description: str = ""
-    source: str | None = field(default=None, compare=False)
-
-    def __post_init__(self):
-        object.__setattr__(self, "places", tuple(self.places))
-        object.__setattr__(self, "transitions", tuple(self.transitions))
-        init = dict(self.initial or {})
-        object.__setattr__(self, "initial", MappingProxyType({k: int(v) for k, v in init.items() if v}))
+    def __init__(self, name: str, places: Iterable[Place], transitions: Iterable[Transition],
+                 initial: Mapping[str, int] | None = None, description: str = "",
+                 source: str | None = None):
+        d = self.__dict__  # immutable: the fields are set here once (and cached properties)
+        d["name"], d["places"], d["transitions"] = name, tuple(places), tuple(transitions)
+        init = dict(initial or {})
+        d["initial"] = MappingProxyType({k: int(v) for k, v in init.items() if v})
+        d["description"], d["source"] = description, source
         _validate(self, init)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name):
+        raise AttributeError(f"cannot delete field {name!r}")
 
     # ------------------------------------------------------------------ identity
     def __eq__(self, other):

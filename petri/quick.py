@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import time
 from bisect import bisect_right
-from dataclasses import dataclass
 
 from .errors import StateSpaceLimit, Unbounded
 from .net import Net
@@ -58,22 +57,30 @@ _SUB_BITS = 6
 _EAGER_BITS = 128
 
 
-@dataclass
 class Summary:
-    """What ``robobk check`` reports about a bounded net."""
+    """What ``robobk check`` reports about a bounded net.
 
-    net: Net
-    layout: object  # the compiled engine's packing (petri.packing.Layout); None for the plain search
-    states: int
-    edges: int
-    depth: int
-    deadlocks: list  # (marking tuple, trace as transition names), in BFS order
-    place_bounds: list  # per place, in place order
-    max_tokens: int
-    fired: object  # (T,) bools: whether each transition fires somewhere
-    seconds: float
-    peak_bytes: int
-    engine: str  # "plain", or the compiled engine's "set" or "graph"
+    ``layout``: the compiled engine's packing (:class:`petri.packing.Layout`), ``None`` for the
+    plain search; ``deadlocks``: (marking tuple, trace as transition names) in breadth-first
+    order; ``place_bounds``: per place, in place order; ``fired``: per transition, whether it
+    fires somewhere; ``engine``: ``"plain"``, or the compiled engine's ``"set"`` or ``"graph"``.
+    (A plain class: :mod:`dataclasses` costs a small check more than its search.)
+    """
+
+    __slots__ = ("net", "layout", "states", "edges", "depth", "deadlocks", "place_bounds",
+                 "max_tokens", "fired", "seconds", "peak_bytes", "engine")
+
+    def __init__(self, net: Net, layout, states: int, edges: int, depth: int, deadlocks: list,
+                 place_bounds: list, max_tokens: int, fired, seconds: float, peak_bytes: int,
+                 engine: str):
+        self.net, self.layout, self.states, self.edges = net, layout, states, edges
+        self.depth, self.deadlocks, self.place_bounds = depth, deadlocks, place_bounds
+        self.max_tokens, self.fired, self.seconds = max_tokens, fired, seconds
+        self.peak_bytes, self.engine = peak_bytes, engine
+
+    def __repr__(self):
+        return (f"Summary(net={self.net!r}, engine={self.engine!r}, states={self.states}, "
+                f"edges={self.edges}, deadlocks={len(self.deadlocks)})")
 
     def dead_transitions(self) -> list[str]:
         """Transitions that fire in no reachable marking."""

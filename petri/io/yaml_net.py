@@ -20,16 +20,13 @@ True
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import yaml
-
 import math
+from pathlib import Path
 
 from .. import limits as L
 from ..errors import NetFileError, NetValidationError
 from ..net import Net, Place, Timeout, Transition
-from ..yamlio import YamlDoc, load_yaml_text, type_name
+from ..yamlio import YamlDoc, load_yaml_text, type_name, yaml  # yamlio imports PyYAML faster
 
 __all__ = ["FORMAT", "load_yaml_net", "loads_yaml_net", "dump_yaml", "dumps_yaml"]
 
