@@ -30,6 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from .mcc_queries import query_rows, to_markdown as queries_markdown
 from .model_checker import ROOT, cli
 from .model_checker_counters import _spread, _timed
 
@@ -212,7 +213,8 @@ def bench_startup(quick: bool = False) -> dict:
         threshold = threshold_figures(3 if quick else 5, env)
         counts = instruction_counts(vp, env)
         first = first_run(2 if quick else 4, env)
-    return {"repeats": repeats, "rows": rows, "load": load, "verifypn": version[0] if version else vp,
+        queries = query_rows(vp, 1 if quick else 3, env)
+    return {"queries": queries, "query_repeats": 1 if quick else 3, "repeats": repeats, "rows": rows, "load": load, "verifypn": version[0] if version else vp,
             "threshold": threshold, "plain_max_states": PLAIN_MAX_STATES, "first_run": first,
             "instructions": counts,
             "targets": TARGETS, "seconds": time.perf_counter() - t0, "quick": quick}
@@ -285,6 +287,8 @@ def to_markdown(res: dict) -> str:
           f"{_s(f['first_cpu'], 2)} s CPU; the next run (kernels cached): {_s(f['cached_wall'], 2)} s "
           f"wall, {_s(f['cached_cpu'], 2)} s CPU. `make setup` runs `python -m petri.warm`, so after "
           "setup every run is a cached one; nets below the threshold never load the kernels."]
+    if res.get("queries"):
+        L += ["", queries_markdown(res["queries"], res["query_repeats"])]
     L.append(f"\n_Benchmark time: {res['seconds']:.0f} s{' (quick run)' if res.get('quick') else ''}._")
     return "\n".join(L)
 

@@ -215,6 +215,9 @@ def load_yaml_text(text: str, file: str | None = None, max_nodes: int = L.MAX_YA
         mark = exc.problem_mark or exc.context_mark
         where = f"line {mark.line + 1}" if mark is not None else None
         problem = (exc.problem or exc.context or "a syntax error").strip()
+        if "maximum nesting depth" in problem:  # libyaml's own limit, deeper than ours
+            raise NetFileError(file, where, f"collections nested at most {L.MAX_NESTING} deep",
+                               "deeper nesting") from None
         raise NetFileError(file, where, "valid YAML", L.excerpt(problem, 80)) from None
     except yaml.YAMLError as exc:  # a reader error: a character YAML does not allow
         raise NetFileError(file, None, "valid YAML", L.excerpt(str(exc).splitlines()[0], 80)) from None

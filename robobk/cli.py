@@ -30,9 +30,38 @@ def command_modules() -> list[str]:
                   if f.endswith(".py") and not f.startswith("_"))
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, sub-commands included (``add_subparsers`` makes them of this class),
+    that strips the reST markup when help is shown rather than when it is built, and sizes its
+    help to the terminal without :mod:`shutil` (which argparse imports for every argument it
+    adds, and which imports the compression modules): a check needs neither."""
+
+    def _get_formatter(self):
+        return self.formatter_class(prog=self.prog, width=_columns() - 2)
+
+    def format_help(self):
+        _plain_help(self)
+        return super().format_help()
+
+
+def _columns() -> int:
+    """The terminal's width as :func:`shutil.get_terminal_size` finds it ($COLUMNS, the
+    terminal, or 80)."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
 def build_parser(argv=None) -> argparse.ArgumentParser:
     """The parser; with ``argv`` starting with a command's name, only that command."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="robobk",
         description="RoboBK: check, verify, simulate and run the feeding robot's Petri net.",
     )
@@ -42,7 +71,6 @@ def build_parser(argv=None) -> argparse.ArgumentParser:
     first = argv[0].replace("-", "_") if argv else None
     for name in [first] if first in names else names:
         importlib.import_module(f"{commands.__name__}.{name}").register(sub)
-    _plain_help(parser)
     return parser
 
 

@@ -36,6 +36,14 @@ TOOL = "robobk"
 TOOL_VERSION = "1"
 
 
+class _LocalNames(dict):
+    """Tag -> local name (``{ns}place`` -> ``place``), each tag split once per document."""
+
+    def __missing__(self, tag):
+        name = self[tag] = tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
+        return name
+
+
 def _local(tag: str) -> str:
     return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
 
@@ -51,15 +59,41 @@ def _child(el, name):
     return None
 
 
-def _text_of(el, name):
-    """The ``<name><text>…</text></name>`` value under ``el``, or None."""
-    c = _child(el, name)
+def _parts(el, local):
+    """One pass over ``el``'s children: the first child of each local name, and the
+    ``<toolspecific tool="robobk">`` values (what :func:`_child` and :func:`_tool` give)."""
+    first, tool = {}, None
+    for c in el:
+        name = local[c.tag]
+        if name not in first:
+            first[name] = c
+        if name == "toolspecific" and c.get("tool") == TOOL:
+            if tool is None:
+                tool = {}
+            for v in c:
+                tool[_local(v.tag)] = (v.text or "").strip() if v.get("value") is None else v.get("value")
+    return first, tool or {}
+
+
+def _text(first, name):
+    """The ``<name><text>…</text></name>`` value among :func:`_parts`' children, or None."""
+    c = first.get(name)
     if c is None:
         return None
     t = _child(c, "text")
     if t is None or t.text is None:
         return None
     return t.text.strip()
+
+
+def _count(text, file, where, what, minimum):
+    """:func:`petri.limits.parse_int` within ``minimum..MAX_TOKENS``; plain digits (every
+    contest file) are read without building the message's place (``where()``)."""
+    if text.isascii() and text.isdigit() and len(text) <= L.MAX_INT_DIGITS:
+        k = int(text)
+        if minimum <= k <= L.MAX_TOKENS:
+            return k
+    return L.parse_int(text, file, where(), what, minimum, L.MAX_TOKENS)
 
 
 def load_pnml(path) -> Net:
@@ -113,7 +147,7 @@ def loads_pnml(text: str, file: str | None = None) -> Net:
             if el is None:
                 stack.pop()
                 continue
-            kind = _local(el.tag)
+            kind = local[el.tag]
             if kind not in ("place", "transition", "referencePlace", "referenceTransition", "arc", "page"):
                 continue
             eid = el.get("id")
@@ -137,6 +171,7 @@ def loads_pnml(text: str, file: str | None = None) -> Net:
                 order.append(eid)
 
     _ids: set[str] = set()
+    local = _LocalNames()
     walk(netel)
 
     def resolve(eid, where):
@@ -156,15 +191,15 @@ def loads_pnml(text: str, file: str | None = None) -> Net:
     tool_t = {}
     for eid in order:
         kind, el = nodes[eid]
-        name = _text_of(el, "name")
-        tool = _tool(el)
+        first, tool = _parts(el, local)
+        name = _text(first, "name")
         desc = tool.get("description")
         if desc is None:
             desc = name if name is not None and name != eid else ""
         if kind == "place":
-            im = _text_of(el, "initialMarking")
+            im = _text(first, "initialMarking")
             if im:
-                k = L.parse_int(im, file, f"element {L.excerpt(eid)}", "an initialMarking", 0, L.MAX_TOKENS)
+                k = _count(im, file, lambda: f"element {L.excerpt(eid)}", "an initialMarking", 0)
                 if k:
                     initial[eid] = k
             cap = None
@@ -204,12 +239,12 @@ def loads_pnml(text: str, file: str | None = None) -> Net:
         if ks == kd:
             fail(f"element {aid!r}", "an arc between a place and a transition",
                  f"an arc from {ks} {src!r} to {kd} {dst!r}", cls=NetValidationError)
-        w_text = _text_of(a, "inscription")
+        first, tool = _parts(a, local)
+        w_text = _text(first, "inscription")
         w = 1
         if w_text is not None:
-            w = L.parse_int(w_text, file, f"element {L.excerpt(aid)}", "an arc weight (inscription)",
-                            1, L.MAX_TOKENS)
-        atype = _arc_type(a)
+            w = _count(w_text, file, lambda: f"element {L.excerpt(aid)}", "an arc weight (inscription)", 1)
+        atype = _arc_type(first, tool)
         if atype not in ("normal", "inhibitor"):
             fail(f"element {L.excerpt(aid)}", "a normal or an inhibitor arc (P/T nets have no other kind)",
                  f"arc type {L.excerpt(atype)}")
@@ -244,15 +279,15 @@ def _tool(el) -> dict[str, str]:
     return out
 
 
-def _arc_type(a) -> str:
-    t = _child(a, "type")
+def _arc_type(first, tool) -> str:
+    t = first.get("type")
     if t is not None:
         v = t.get("value")
         if v is None:
             tt = _child(t, "text")
             v = tt.text if tt is not None else ""
         return (v or "normal").strip().lower()
-    return _tool(a).get("type", "normal").lower()
+    return tool.get("type", "normal").lower()
 
 
 def dumps_pnml(net: Net) -> str:
