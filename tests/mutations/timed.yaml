@@ -42,3 +42,11 @@ mutations:
       pass
     kills:
       - tests/verification/test_timed_verify.py::test_replay_timed_passes_a_meal_within_the_bounds_and_flags_one_beyond
+
+  - id: shipped-approach-timeout-beyond-its-bound
+    mechanism: the shipped configuration's X5 (approach) timeout is raised beyond the bound its timed property T2 allows
+    file: models/supervisor.yaml
+    find: 'X5: {seconds: 30.0, signal: u10}'
+    replace: 'X5: {seconds: 40.0, signal: u10}'
+    kills:
+      - tests/verification/test_timed_verify.py::test_the_worst_cases_are_the_configured_timeouts_plus_one_period
