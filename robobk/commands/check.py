@@ -17,7 +17,6 @@ Exit status: 0 no deadlock, 1 a deadlock (or an unbounded net), 2 bad input,
 
 from __future__ import annotations
 
-import json
 import sys
 
 from petri.errors import StateSpaceLimit, Unbounded
@@ -104,6 +103,8 @@ def run(args) -> int:
         print(f"robobk check: {args.net}: {exc}", file=sys.stderr)
         return EXIT_LIMIT
     if args.json:
+        import json
+
         print(json.dumps(out, indent=2))
     else:
         _print_text(net, args.net, out)
