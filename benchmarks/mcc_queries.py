@@ -38,6 +38,11 @@ def answer_of(out: str, examination: str):
     return m.group(1) if m else None
 
 
+def agrees(ours, theirs, ref) -> bool:
+    """Ours answered, verifypn gave the same answer, and so did the contest where it knows."""
+    return ours is not None and ours == theirs and ref in (None, ours)
+
+
 def commands(vp: str, d, examination: str):
     ours = [sys.executable, "-m", "robobk.cli", "mcc", str(d), "--examination", examination]
     if examination == "StateSpace":
@@ -66,7 +71,7 @@ def query_rows(vp: str, repeats: int, env: dict) -> list[dict]:
                 times["vp_cpu"].append(c)
                 got["verifypn"] = answer_of(v.stdout + v.stderr, examination)
             ref = reference(d, examination)
-            agree = got["ours"] is not None and got["ours"] == got["verifypn"] and ref in (None, got["ours"])
+            agree = agrees(got["ours"], got["verifypn"], ref)
             rows.append({"net": d.name, "examination": examination, "ours": got["ours"],
                          "verifypn": got["verifypn"], "reference": ref, "agree": agree,
                          **{k: _spread(v) for k, v in times.items()}})
