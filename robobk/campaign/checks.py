@@ -22,7 +22,7 @@ Examples
 >>> net = load_net(NET_FILE)
 >>> c = StepChecker(net)
 >>> len(c.reachable)
-11
+23
 """
 
 from __future__ import annotations
