@@ -21,7 +21,10 @@ only:
   changes the shape at once, where the person's own face changes it slowly as the camera
   moves (the target is lost then, and with another face in view the arm pauses); a
   placement view (:meth:`robobk.vision.perception.CameraPerception.view`) compares the face
-  it reads with ``view_shape_tol``;
+  it reads with ``view_shape_tol``; a face cut by the image border (the camera close to the
+  face at the end of an approach) has no shape to compare (the mesh guesses the part it does
+  not see): it is followed by its place alone and does not move the followed shape, so a
+  face that took the person's place meanwhile is refused as soon as it is whole in view;
 - every other face is an *other* face: reported (:attr:`others`), never acted on;
 - the target is **lost** when it should be in view (its last placement projects inside the
   image, ``margin_px`` in) and has not been seen for ``lost_s``; lost while another face
@@ -45,15 +48,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["TargetParams", "TargetSelector", "face_shape"]
+__all__ = ["TargetParams", "TargetSelector", "face_shape", "whole_in_image"]
 
 
 def face_shape(camera, face) -> float | None:
     """The face's shape seen through ``camera``: the angle from the eyes' midpoint to the mouth
     over the angle between the eye centres (rays through the pinhole model, so a face's place
-    in the image stretches it less than pixel distances would); ``None`` without eye points."""
+    in the image stretches it less than pixel distances would); ``None`` without eye points,
+    and ``None`` for a face cut by the image border (:func:`whole_in_image`): the mesh then
+    guesses the part it does not see, and the shape it gives is not the face's (the person's
+    own face, close to the camera at the end of an approach, read 6-8 % off that way)."""
     pts = getattr(face, "landmarks", None)
-    if pts is None or getattr(face, "eyes", None) is None:
+    if pts is None or getattr(face, "eyes", None) is None or not whole_in_image(camera, pts):
         return None
     from .face import EYE_L, EYE_R
 
@@ -68,6 +74,13 @@ def face_shape(camera, face) -> float | None:
     if eyes < 1e-6:
         return None
     return float(np.arccos(np.clip(e @ m, -1.0, 1.0))) / eyes
+
+
+def whole_in_image(camera, landmarks) -> bool:
+    """Do all the face's landmarks (pixels) lie inside ``camera``'s image?"""
+    uv = np.asarray(landmarks, float)[:, :2]
+    return bool(np.all(uv >= 0.0) and np.all(uv[:, 0] <= camera.width - 1)
+                and np.all(uv[:, 1] <= camera.height - 1))
 
 
 @dataclass(frozen=True)

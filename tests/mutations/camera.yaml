@@ -71,6 +71,15 @@ mutations:
                     if False:
     kills:
       - tests/robobk/test_vision_false_face.py::test_once_held_a_face_of_another_shape_at_the_persons_place_is_not_the_target
+  - id: target-shape-border-cut-measured
+    mechanism: a face cut by the image border has no shape (the mesh guesses the unseen part), so the person's own face at the end of an approach stays the target and does not move the followed shape (H7)
+    file: robobk/vision/target.py
+    find: |
+            if pts is None or getattr(face, "eyes", None) is None or not whole_in_image(camera, pts):
+    replace: |
+            if pts is None or getattr(face, "eyes", None) is None:
+    kills:
+      - tests/robobk/test_vision_target_border.py::test_the_persons_face_cut_by_the_border_stays_the_target
   - id: view-shape-not-compared
     mechanism: a placement view reads only the face held from the search on (H7)
     file: robobk/vision/perception.py
