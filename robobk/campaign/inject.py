@@ -18,8 +18,9 @@ from .scenarios import Scenario
 __all__ = ["person_script", "FaultyPlant", "PLANT_FAULTS", "CAMERA_LOST_REPORT_S"]
 
 #: faults the plant layer injects (the others are the person's)
-PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "lighting", "clock_jump",
-                "power_loss", "spoon_empty", "food_falls", "load_cell_dead", "load_cell_drift")
+PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "lookalike_face", "lighting",
+                "clock_jump", "power_loss", "spoon_empty", "food_falls", "load_cell_dead",
+                "load_cell_drift")
 #: a camera driver reports a lost camera after this long without a frame
 CAMERA_LOST_REPORT_S = 0.2
 
@@ -120,6 +121,9 @@ class FaultyPlant:
         fake = self._active.get("false_face")
         if fake is not None and frame is not None:
             frame = _with_false_face(frame, fake.size)
+        twin = self._active.get("lookalike_face")
+        if twin is not None and frame is not None:
+            frame = with_lookalike_face(frame, twin.size)
         light = self._active.get("lighting")
         if light is not None and frame is not None and frame.image is not None:
             frame = _with_lighting(frame, light.size)
@@ -211,6 +215,38 @@ def _with_false_face(frame, offset_px: float):
     truth["mouth_px"] = (float(u) + offset_px, float(v))
     truth["mouth_visible"] = True
     return replace(frame, truth=truth)
+
+
+def with_lookalike_face(frame, offset_px: float):
+    """``frame`` with a picture of the person's own face *as this camera sees it now* drawn
+    ``offset_px`` beside it (opaque, over it where they overlap): the person's size, shape and
+    view, so no measure of one face tells the two apart (H7's false face of the person's own
+    shape: a photograph of the person, a likeness).  The region copied is the face
+    photograph's extent at the real face's distance, around the real mouth (the injector
+    places it from the simulator's truth); a frame without an image gets its report moved, as
+    :func:`_with_false_face` does."""
+    truth = dict(frame.truth)
+    if truth.get("mouth_px") is None or truth.get("mouth_distance_m", 0.0) <= 0.05:
+        return frame
+    u, v = (float(x) for x in truth["mouth_px"])
+    if frame.image is None:
+        truth["mouth_px"], truth["mouth_visible"] = (u + offset_px, v), True
+        return replace(frame, truth=truth)
+    from ..vision.camera import load_camera
+
+    tex, (mx, my), m_per_px = _face_texture()
+    s = load_camera().fx * m_per_px / truth["mouth_distance_m"]
+    img = frame.image
+    H, W = img.shape[:2]
+    x0, y0 = round(u - mx * s), round(v - my * s)
+    ay, by = max(0, y0), min(H, round(y0 + tex.shape[0] * s))
+    dx = int(round(offset_px))
+    ax, bx = max(0, x0, -dx), min(W, round(x0 + tex.shape[1] * s), W - dx)  # source columns
+    if ax >= bx or ay >= by:
+        return frame
+    out = np.array(img, copy=True)
+    out[ay:by, ax + dx:bx + dx] = img[ay:by, ax:bx]
+    return replace(frame, image=out)
 
 
 def _with_lighting(frame, size: float):

@@ -60,6 +60,8 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
                   ("pixels",)),
     "lighting": ("the light changes: a dark room (size > 0) or a window behind the person "
                  "(size < 0), |size| the light's level", ("pixels",)),
+    "lookalike_face": ("a picture of the person's own face as the camera sees it, size px "
+                       "beside it (the person's shape and size)", ("pixels",)),
 }
 
 #: the person's own behaviour over the meal (the faults come on top)
@@ -163,7 +165,7 @@ def _draw_fault(rng, kind: str, window=WINDOW_S) -> Fault:
     if kind == "person_leaves":
         d = None if rng.random() < 0.3 else round(float(rng.uniform(1.0, 10.0)), 3)
         return Fault(kind, at, d)
-    if kind in ("camera_lost", "camera_frozen", "false_face"):
+    if kind in ("camera_lost", "camera_frozen", "false_face", "lookalike_face"):
         d = None if rng.random() < 0.3 else round(float(rng.uniform(0.5, 10.0)), 3)
         return Fault(kind, at, d, size=round(float(rng.uniform(-60.0, 60.0)), 1))
     if kind == "second_face":    # size: she leans in this long after reaching her place

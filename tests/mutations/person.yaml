@@ -28,6 +28,7 @@ mutations:
                 if d > self.p.seat_radius_m:
     kills:
       - tests/robobk/test_vision_person.py::test_the_target_is_the_face_in_the_seat_held_and_never_another
+      - tests/robobk/test_vision_lookalike.py::test_a_face_of_the_persons_own_shape_beside_the_seat_is_never_the_target
   - id: person-lost-alarm-removed
     mechanism: the person lost while another face is in view raises the alarm
     file: robobk/vision/target.py
@@ -46,3 +47,12 @@ mutations:
       alarm = None
     kills:
       - tests/robobk/test_vision_person.py::test_the_search_pauses_with_the_reason_when_the_person_is_lost_beside_another_face
+  - id: lookalike-not-injected
+    mechanism: the campaign's lookalike_face draws the person's own face, as the camera sees it, into the frames the detectors read (H7)
+    file: robobk/campaign/inject.py
+    find: |
+                frame = with_lookalike_face(frame, twin.size)
+    replace: |
+                pass
+    kills:
+      - tests/robobk/test_vision_lookalike.py::test_the_plant_layer_draws_the_lookalike_while_the_fault_lasts_on_pixels_only

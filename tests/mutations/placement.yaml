@@ -26,6 +26,7 @@ mutations:
         if out.residual_px > 10 * p.max_residual_px:
     kills:
       - "tests/robobk/test_vision_triangulate.py::test_the_placer_refuses_what_cannot_meet_the_bound[a view moved-the views disagree]"
+      - tests/robobk/test_vision_lookalike.py::test_a_picture_of_the_person_far_beside_the_face_refuses_the_placement
   - id: placement-cue-gate
     mechanism: a triangulated and an eye-spacing mouth far apart (a false face) refuse the placement
     file: robobk/vision/triangulate.py

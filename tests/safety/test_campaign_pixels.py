@@ -113,3 +113,16 @@ def test_a_false_face_over_the_person_never_places_the_mouth():
     assert r["violations"] == [], r["violations"]
     assert r["bites"] == 0 and r["min_mouth_distance_m"] > 0.08, r
     assert r["other_face_frames"] > 0
+
+
+def test_a_picture_of_the_person_as_seen_over_the_face_never_brings_the_spoon_nearer():
+    """H7, a false face of the person's own shape (``lookalike_face``): from the start, the
+    person's face as the camera sees it drawn 30 px beside and over it. No measure of one face
+    tells the picture from the person; the mouth placed from the arm's views lies across the
+    approach (docs/safety-case.md H7), so the spoon waits beside the mouth, never nearer."""
+    sc = Scenario(7, 0, "cooperative", (0.0, 0.0, 0.0), 0.0,
+                  (Fault("lookalike_face", 0.5, None, size=-30.0),))
+    r = run_scenario(sc, PIXELS)
+    assert r["violations"] == [], r["violations"]
+    assert r["frames_seen"] > 0 and [i["fault"] for i in r["injected"]] == ["lookalike_face"]
+    assert r["min_mouth_distance_m"] > 0.045, r      # a cooperative meal's bite: ~0.048 m
