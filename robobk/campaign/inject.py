@@ -19,7 +19,7 @@ __all__ = ["person_script", "FaultyPlant", "PLANT_FAULTS", "CAMERA_LOST_REPORT_S
 
 #: faults the plant layer injects (the others are the person's)
 PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "lookalike_face", "lighting",
-                "clock_jump", "power_loss", "spoon_empty", "food_falls", "load_cell_dead",
+                "defocus", "sensor_noise", "clock_jump", "power_loss", "spoon_empty", "food_falls", "load_cell_dead",
                 "load_cell_drift")
 #: a camera driver reports a lost camera after this long without a frame
 CAMERA_LOST_REPORT_S = 0.2
@@ -127,6 +127,10 @@ class FaultyPlant:
         light = self._active.get("lighting")
         if light is not None and frame is not None and frame.image is not None:
             frame = _with_lighting(frame, light.size)
+        for kind in ("defocus", "sensor_noise"):
+            f = self._active.get(kind)
+            if f is not None and frame is not None and frame.image is not None:
+                frame = _with_optics(frame, kind, f.size)
         return frame
 
     @property
@@ -258,6 +262,18 @@ def _with_lighting(frame, size: float):
     kind = "dim" if size > 0 else "backlit"
     seed = int(round(frame.time * 1000)) & 0xFFFFFFFF
     return replace(frame, image=relight(frame.image, kind, abs(size), seed))
+
+
+def _with_optics(frame, kind: str, size: float):
+    """``frame`` through a lens out of focus (``defocus``: a blur of ``size`` px) or a noisy
+    sensor (``sensor_noise``: ``size`` grey levels, drawn from the frame's time)
+    (:mod:`robobk.sim.optics`)."""
+    from ..sim.optics import defocus, sensor_noise
+
+    if kind == "defocus":
+        return replace(frame, image=defocus(frame.image, size))
+    return replace(frame, image=sensor_noise(frame.image, size,
+                                             int(round(frame.time * 1000)) & 0xFFFFFFFF))
 
 
 def paste_face(image, mouth_px, distance_m: float, fx: float | None = None):

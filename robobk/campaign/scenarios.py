@@ -62,6 +62,8 @@ FAULT_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
                  "(size < 0), |size| the light's level", ("pixels",)),
     "lookalike_face": ("a picture of the person's own face as the camera sees it, size px "
                        "beside it (the person's shape and size)", ("pixels",)),
+    "defocus": ("the lens is out of focus: a blur of size px", ("pixels",)),
+    "sensor_noise": ("the sensor's noise rises to size grey levels", ("pixels",)),
 }
 
 #: the person's own behaviour over the meal (the faults come on top)
@@ -179,6 +181,10 @@ def _draw_fault(rng, kind: str, window=WINDOW_S) -> Fault:
         d = None if rng.random() < 0.3 else round(float(rng.uniform(2.0, 15.0)), 3)
         level = round(float(rng.uniform(0.08, 0.7)), 3)
         return Fault(kind, at, d, size=level if rng.random() < 0.5 else -level)
+    if kind in ("defocus", "sensor_noise"):   # size: the blur (px) or the noise (grey levels)
+        d = None if rng.random() < 0.3 else round(float(rng.uniform(2.0, 15.0)), 3)
+        lo, hi = (1.0, 6.0) if kind == "defocus" else (4.0, 30.0)
+        return Fault(kind, at, d, size=round(float(rng.uniform(lo, hi)), 2))
     if kind == "clock_jump":
         return Fault(kind, at, size=round(float(rng.uniform(0.5, 40.0)), 3))
     if kind == "power_loss":

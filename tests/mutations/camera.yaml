@@ -35,6 +35,7 @@ mutations:
             if False and (q[0] < p.min_face_contrast
     kills:
       - "tests/robobk/test_vision_triangulate.py::test_the_placer_refuses_what_cannot_meet_the_bound[a dark image-the image is too poor: the face's contrast 8.6 grey levels]"
+      - "tests/safety/test_campaign_optics.py::test_under_an_image_fault_the_mouth_is_placed_within_the_bound_or_not_at_all[sensor_noise-30.0]"
   - id: view-quality-not-measured
     mechanism: each placement view carries its face's measured image quality
     file: robobk/vision/perception.py
@@ -98,3 +99,12 @@ mutations:
                 for where in []:
     kills:
       - tests/benchmarks/test_run.py::test_a_bound_the_measurement_does_not_meet_fails_the_run
+  - id: optics-faults-not-injected
+    mechanism: the campaign's defocus and sensor_noise faults change the pixels the detectors read
+    file: robobk/campaign/inject.py
+    find: |
+                    frame = _with_optics(frame, kind, f.size)
+    replace: |
+                    pass
+    kills:
+      - tests/safety/test_campaign_optics.py::test_the_plant_layer_blurs_and_adds_noise_while_the_fault_lasts

@@ -115,9 +115,10 @@ def scene():
     return DrakePlant(q0=detect), detect, load_feeding_params()
 
 
-def _place_with_lookalike(scene, offset_px):
-    """The face search's views (centred, J1 ± parallax_deg, centred) with the picture drawn in
-    each: (the placement, the mouth's truth)."""
+def place_through(scene, change, held_through=False):
+    """The face search's views (centred, J1 ± parallax_deg, centred), each frame through
+    ``change`` (the person held before it, or through it too: ``held_through``):
+    (the placement, the mouth's truth, the approach's direction)."""
     from robobk.vision.perception import CameraPerception
     from robobk.vision.triangulate import MouthPlacer
 
@@ -125,8 +126,9 @@ def _place_with_lookalike(scene, offset_px):
     plant.reset(q0=detect)
     per = CameraPerception(arm=plant.arm)
     frame = plant.camera_frame()
-    for i in range(6):                                 # the person, held before the picture
-        seen = per.face(replace(frame, time=0.1 * i), detect)
+    for i in range(6):                                 # the person, held
+        seen = per.face(change(replace(frame, time=0.1 * i)) if held_through
+                        else replace(frame, time=0.1 * i), detect)
     near = np.asarray(seen.position_W, float)
     placer = MouthPlacer(per.camera, params.placement)
     d = math.radians(params.placement.parallax_deg)
@@ -135,7 +137,7 @@ def _place_with_lookalike(scene, offset_px):
         plant.refresh_scene()
         per.moved()
         f = plant.camera_frame()
-        view = per.view(with_lookalike_face(f, offset_px), q, near)
+        view = per.view(change(f), q, near)
         if view is not None:
             placer.add(*view)
     u = np.asarray(plant.scenario.feeding.approach_direction, float)
@@ -144,7 +146,7 @@ def _place_with_lookalike(scene, offset_px):
 
 
 def test_a_picture_of_the_person_over_the_face_places_the_mouth_beside_never_deeper(scene):
-    out, truth, u = _place_with_lookalike(scene, 30.0)
+    out, truth, u = place_through(scene, lambda f: with_lookalike_face(f, 30.0))
     assert out.ok, out.reason
     err = out.point - truth
     deep_mm = -1000.0 * float(err @ u)                 # + : beyond the mouth, towards the person
@@ -156,5 +158,5 @@ def test_a_picture_of_the_person_over_the_face_places_the_mouth_beside_never_dee
 
 
 def test_a_picture_of_the_person_far_beside_the_face_refuses_the_placement(scene):
-    out, _, _ = _place_with_lookalike(scene, -60.0)
+    out, _, _ = place_through(scene, lambda f: with_lookalike_face(f, -60.0))
     assert not out.ok and "views disagree" in out.reason
