@@ -277,7 +277,8 @@ HEAD_YAW_DEG = 15.0
 
 
 def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None,
-                      lighting: bool = True, head_yaw_deg: float = HEAD_YAW_DEG) -> list[dict]:
+                      lighting: bool = True, head_yaw_deg: float = HEAD_YAW_DEG,
+                      eye_scale: float = 1.0) -> list[dict]:
     """``n`` placements of the mouth as the face search makes them (robobk.feeding.actions,
     ``SearchFace``): a view centred, then joint 1 turned + and − ``parallax_deg``
     and back, each view taken when the governed move would have ended, the head swaying
@@ -290,7 +291,9 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None,
     error along the approach (mm, + = the
     mouth placed beyond the truth, away from the spoon) of the eye-spacing cue alone (``mono``),
     the triangulation alone (``tri``) and the two fused (``fused``), and ``refused`` (the
-    reason the approach would not start, or ``""``).  Four rendered frames a row."""
+    reason the approach would not start, or ``""``).  Four rendered frames a row.
+    ``eye_scale``: the detector assumes this times the nominal eye spacing (a person whose
+    eyes are ``1 / eye_scale`` of it apart; above 1 the eye-spacing cue reads deep)."""
     from dataclasses import replace
 
     from robobk.config.poses import load_poses
@@ -303,9 +306,14 @@ def placement_samples(plant, n: int, seed: int = 0, sway_m: float | None = None,
     from robobk.vision.servo import image_jacobian
     from robobk.vision.triangulate import MouthPlacer, project_W
 
+    from robobk.vision.params import load_vision_params
+    from robobk.vision.pipeline import Vision
+
     poses, params = load_poses(), load_feeding_params()
     pp = params.placement
-    per = CameraPerception(arm=plant.arm)
+    vp = load_vision_params()
+    vp = replace(vp, face=replace(vp.face, eye_distance_m=vp.face.eye_distance_m * eye_scale))
+    per = CameraPerception(vision=Vision(params=vp, arm=plant.arm), arm=plant.arm)
     meal = Meal(bites=1, poses=poses, scenario=plant.scenario, params=params, arm=plant.arm,
                 perception=per)
     u = np.asarray(plant.scenario.feeding.approach_direction, float)
