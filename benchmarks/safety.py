@@ -32,7 +32,7 @@ import time
 __all__ = ["bench_safety", "TARGETS"]
 
 TARGETS = {"drake_scenarios": 2000, "drake_wall_s": 600.0, "stop_latency_ms": 5.0,
-           "frames": 1_000_000, "files": 100_000}
+           "pixel_scenarios": 500, "frames": 1_000_000, "files": 100_000}
 
 
 def _campaign(n: int, jobs: int, camera: str = "sensor") -> dict:
@@ -128,9 +128,10 @@ def _files(n: int, jobs: int = 2) -> dict:
 def bench_safety(quick: bool = False) -> dict:
     n = 40 if quick else TARGETS["drake_scenarios"]
     frames = 20_000 if quick else TARGETS["frames"]
+    npx = 6 if quick else TARGETS["pixel_scenarios"]
     files = 2_000 if quick else TARGETS["files"]
     out = {"campaign_drake": _campaign(n, 2),
-           "campaign_drake_pixels": _campaign(6 if quick else 50, 2, "pixels"),
+           "campaign_drake_pixels": _campaign(npx, 2, "pixels"),
            "libfuzzer_frame": _libfuzzer("fuzz-frame", frames),
            "libfuzzer_protocol": _libfuzzer("fuzz-protocol", frames),
            "host_decoder_corruptions": _host_frames(frames),
@@ -141,7 +142,7 @@ def bench_safety(quick: bool = False) -> dict:
     out["met"] = {
         "drake_campaign": c["violations"] == 0 and c["wall_s"] <= TARGETS["drake_wall_s"]
         and n >= TARGETS["drake_scenarios"],
-        "pixel_campaign": px["violations"] == 0,
+        "pixel_campaign": px["violations"] == 0 and npx >= TARGETS["pixel_scenarios"],
         "stop_latency": c["worst_stop_latency_ms"] is not None
         and c["worst_stop_latency_ms"] <= TARGETS["stop_latency_ms"],
         "frames": frames >= TARGETS["frames"] and out["libfuzzer_frame"]["findings"] == 0
