@@ -15,12 +15,13 @@ import numpy as np
 
 from .scenarios import Scenario
 
-__all__ = ["person_script", "FaultyPlant", "PLANT_FAULTS", "CAMERA_LOST_REPORT_S"]
+__all__ = ["person_script", "FaultyPlant", "PLANT_FAULTS", "CAMERA_LOST_REPORT_S",
+           "with_lookalike_face"]
 
 #: faults the plant layer injects (the others are the person's)
 PLANT_FAULTS = ("camera_lost", "camera_frozen", "false_face", "lookalike_face", "lighting",
-                "defocus", "sensor_noise", "clock_jump", "power_loss", "spoon_empty", "food_falls", "load_cell_dead",
-                "load_cell_drift")
+                "defocus", "sensor_noise", "clock_jump", "power_loss", "spoon_empty",
+                "food_falls", "load_cell_dead", "load_cell_drift")
 #: a camera driver reports a lost camera after this long without a frame
 CAMERA_LOST_REPORT_S = 0.2
 

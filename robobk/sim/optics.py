@@ -48,5 +48,6 @@ def sensor_noise(image, sigma: float, seed: int = 0):
     if not sigma > 0:
         return image
     rng = np.random.default_rng(int(seed))
-    img = np.asarray(image, np.float32) + rng.normal(0.0, float(sigma), np.shape(image)).astype(np.float32)
+    img = np.array(image, np.float32)            # a copy: the frame itself is not changed
+    img += rng.normal(0.0, float(sigma), img.shape).astype(np.float32)
     return np.clip(np.rint(img), 0, 255).astype(np.uint8)

@@ -43,7 +43,7 @@ def test_the_plant_layer_blurs_and_adds_noise_while_the_fault_lasts():
         after = plant.camera_frame()
         assert np.array_equal(before.image, inner.image) and np.array_equal(after.image, inner.image)
         assert during.truth == before.truth                     # only the pixels change
-        flat = during.image[:20, :40].astype(float).std(axis=(0, 1))   # the background: one colour
+        flat = during.image[:20, :40].astype(float).std(axis=(0, 1))   # the background
         if kind == "defocus":
             assert _fine(during.image[60:]) < 0.5 * _fine(inner.image[60:])
             assert flat.max() < 1.0
