@@ -11,7 +11,8 @@
 ``POST /api/heartbeat``    the controlling client is still there (the page uses the socket)
 ``GET /api/config``        the controls, single-switch timings, heartbeat period
 ``GET /api/net.svg``       the net drawn from the net file
-``GET /api/camera.jpg``    the latest camera frame with the detections drawn
+``GET /api/camera.jpg``    the latest camera frame with that frame's detections drawn
+``GET /api/camera.mjpg``   the camera view as a stream (robobk.panel.stream)
 ``GET|POST /api/profile``  the person chosen, their settings and meals (robobk.profiles.panel)
 ``GET /api/pair/qr.svg``   the current pairing code's QR code (bound beyond loopback only)
 ``WS /ws?client=ID``       state on every change (``&beat=1``: a heartbeat-only socket)
@@ -48,10 +49,10 @@ from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
-from .camera import frame_jpeg
 from .control import HEARTBEAT_S
 from .netview import net_svg
 from .security import Guard, GuardMiddleware
+from .stream import camera_routes
 from .settings import apply_settings, current_settings, envelope
 from ..profiles.panel import profile_routes
 
@@ -307,10 +308,7 @@ def create_app(session, guard: Guard | None = None, gate=None) -> Starlette:
     async def net_drawing(request):
         return Response(svg, media_type="image/svg+xml")
 
-    async def camera(request):
-        frame, faces = session.camera_view()
-        jpeg = await run_in_threadpool(frame_jpeg, frame, 80, faces)
-        return Response(jpeg, media_type="image/jpeg", headers={"Cache-Control": "no-store"})
+    camera, camera_stream, _ = camera_routes(session, gate)
 
     async def pair_qr(request):
         """The current pairing code as a QR code, for the caregiver's screen (a paired client
@@ -419,6 +417,7 @@ def create_app(session, guard: Guard | None = None, gate=None) -> Starlette:
         Route("/api/meal", meal, methods=["POST"]),
         Route("/api/heartbeat", heartbeat, methods=["POST"]),
         Route("/api/net.svg", net_drawing), Route("/api/camera.jpg", camera),
+        Route("/api/camera.mjpg", camera_stream),
         *profile_routes(session, _json_body, _seat_refusal, seat, _client, client_label),
         Route("/api/pair/qr.svg", pair_qr),
         WebSocketRoute("/ws", ws),

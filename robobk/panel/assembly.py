@@ -110,7 +110,9 @@ def assemble(plant: str = "drake", bites: int = 3, port: str | None = None, scen
             # a real arm homes to what doctor measured and stored (robobk run does the same)
             opts = load_options(hardware, poses["home"] if port == "sim" else None,
                                 measured=port != "sim")
-        drake = DrakePlant(plan.scenario, script, DrakePlantOptions(camera=camera and not external),
+        from .camera import FPS           # the page's camera view: a frame each 1/FPS s
+        drake = DrakePlant(plan.scenario, script, DrakePlantOptions(camera=camera and not external,
+                                                                       camera_rate_hz=FPS),
                            q0=poses["home"], limits=plan.limits)
         if plant == "drake":
             p, mode, page_camera = drake, "sim", camera_source

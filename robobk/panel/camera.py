@@ -1,82 +1,135 @@
-"""The camera view for the page: the latest frame as JPEG, with the detections drawn.
+"""The camera view for the page: each frame as JPEG, with that frame's detections drawn.
 
-On an image, vision's face detector runs on the pixels and its drawing is shown (face
-boxes, mouths, open or closed), with the mouth-open ratio and the food the feeding
-actions see (:mod:`robobk.sim.perception`).  Without an image (a plant that does not
-render) a dark frame says so, with the stand-in detections written on it.
+Every frame the panel takes is numbered (``seq``); what is drawn over it is a
+:class:`Detections` record stamped with the number and time of the frame the detectors
+looked at.  :func:`overlay` draws a record only over *its* frame: a record of an older
+frame draws nothing (the caption says "no detections for this frame"), never a stale box.
+
+What is drawn is what the robot perceives — the detectors' output on the pixels, never
+the simulator's knowledge (``frame.truth`` is not read here):
+
+- the person's face (the face :mod:`robobk.vision.target` chose in that frame): a thick
+  green box, "the person";
+- every other face: an orange box, "not the person"; a face the target rule did not judge
+  (the panel's own look at a ``--camera`` source): a grey box, "face";
+- each mouth (a cross) and the mouth-open ratio of the person's face;
+- the food region (the bowl's predicted rim, :func:`robobk.vision.food.find_food`) and
+  the scoop point, when the actions looked for food in that frame.
+
+A frame without an image (a plant that does not render) is a dark frame that says so.
 
 Examples
 --------
 >>> from robobk.plants import CameraFrame
->>> jpeg = frame_jpeg(CameraFrame(0.0, None, {"mouth_visible": True, "mouth_px": (320, 240),
-...                                           "portions": 3, "bowl_visible": True}))
+>>> jpeg = frame_jpeg(CameraFrame(0.0, None, {}), 1, None)
 >>> jpeg[:2] == b"\\xff\\xd8"
 True
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from ..sim.perception import locate_face, locate_food
-from ..feeding.mouth import mouth_open_ratio
-
-__all__ = ["frame_jpeg", "annotate"]
+__all__ = ["Detections", "perceived", "own_look", "overlay", "frame_jpeg", "PERSON", "OTHER",
+           "UNJUDGED", "FPS"]
 
 SIZE = (640, 480)
+FPS = 15.0                      # frames the panel takes (and streams) per second, at most
+PERSON = (0, 255, 0)            # RGB: the person's face
+OTHER = (255, 140, 0)           # another face: not the person
+UNJUDGED = (200, 200, 200)      # a face the target rule did not judge
+FOOD = (0, 200, 255)
 
 
-def annotate(frame, faces=None) -> np.ndarray:
-    """An RGB image of ``frame`` with the detections drawn (a dark frame without an image).
+@dataclass(frozen=True)
+class Detections:
+    """What the detectors made of frame ``seq`` (taken at plant time ``time``)."""
 
-    ``faces``: detections already made (the actions' vision); else the panel's own runs.
-    """
+    seq: int
+    time: float
+    faces: tuple = ()
+    decided: bool = False       # the target rule judged these faces
+    target: object = None       # the person's face (one of ``faces``) or None
+    food: object = None         # a robobk.vision.food.FoodDetection or None
+
+
+def perceived(vision, frame, seq: int) -> Detections | None:
+    """The actions' vision's detections of ``frame`` as frame ``seq``'s record, or ``None``
+    when vision last looked at another frame (nothing of it is drawn)."""
+    looked = getattr(vision, "looked", None)
+    if frame is None or looked is None or looked.time != frame.time:
+        return None
+    food = getattr(vision, "looked_food", None)
+    food = food[1] if food is not None and food[0] == frame.time else None
+    return Detections(seq, frame.time, looked.faces, looked.decided, looked.target, food)
+
+
+def own_look(vision, frame, seq: int) -> Detections | None:
+    """The panel's own look at ``frame`` (a source the actions do not see): its faces,
+    not judged by the target rule."""
+    if frame is None or getattr(frame, "image", None) is None:
+        return None
+    return Detections(seq, frame.time, tuple(vision.faces(frame)))
+
+
+def _text(img, text, org, colour, scale=0.55):
+    import cv2
+
+    cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), 4, cv2.LINE_AA)
+    cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv2.LINE_AA)
+
+
+def overlay(frame, seq: int, det: Detections | None) -> np.ndarray:
+    """An RGB image of frame ``seq`` with ``det`` drawn — only when ``det`` is that frame's."""
     import cv2
 
     image = None if frame is None else getattr(frame, "image", None)
-    yellow, green = (255, 214, 10), (80, 220, 100)
-    if image is not None:                 # vision's detections on the pixels
-        from ..vision.pipeline import annotate as draw
-        from ..feeding.mouth import _LOCK, vision
-
-        if faces is None:
-            v = vision()
-            with _LOCK:
-                faces = v.faces(frame)
-        img = cv2.cvtColor(draw(image[..., :3], faces), cv2.COLOR_BGR2RGB)
-        h, w = img.shape[:2]
-        face = None
-    else:
+    if image is None:
         img = np.full((SIZE[1], SIZE[0], 3), 32, np.uint8)
-        cv2.putText(img, "no camera image" if frame is None else "camera not rendered",
-                    (20, 40), cv2.FONT_HERSHEY_SIMPLEX, 0.9, (230, 230, 230), 2, cv2.LINE_AA)
-        h, w = img.shape[:2]
-        face = locate_face(frame, principal=((w - 1) / 2, (h - 1) / 2)) if frame is not None else None
-    food = locate_food(frame) if frame is not None else None
+        _text(img, "no camera image" if frame is None else "camera not rendered", (20, 40),
+              (230, 230, 230), 0.9)
+        return img
+    img = np.ascontiguousarray(image[..., :3]).copy()
+    h, w = img.shape[:2]
     cv2.drawMarker(img, (w // 2, h // 2), (200, 200, 200), cv2.MARKER_CROSS, 24, 1)
-    if face is not None:
-        u, v = int(round(face.u)), int(round(face.v))
-        cv2.rectangle(img, (u - 40, v - 25), (u + 40, v + 25), yellow, 2)
-        cv2.putText(img, f"mouth {face.offset_px[0]:+.0f},{face.offset_px[1]:+.0f} px",
-                    (max(4, u - 60), max(20, v - 34)), cv2.FONT_HERSHEY_SIMPLEX, 0.6, yellow, 2,
-                    cv2.LINE_AA)
-    r = mouth_open_ratio(frame, faces)
-    y = h - 16
-    if r is not None:
-        cv2.putText(img, f"mouth open {r:.2f}", (12, y), cv2.FONT_HERSHEY_SIMPLEX, 0.6, yellow, 2,
-                    cv2.LINE_AA)
-        y -= 26
-    if food is not None:
-        text = "food" + ("" if food.portions is None else f": {food.portions} portions")
-        cv2.putText(img, text, (12, y), cv2.FONT_HERSHEY_SIMPLEX, 0.6, green, 2, cv2.LINE_AA)
+    mine = det is not None and det.seq == seq and det.time == frame.time
+    caption = f"frame {seq}  t {frame.time:.2f} s"
+    if not mine:
+        _text(img, caption + "  no detections for this frame", (8, h - 10), (230, 230, 230))
+        return img
+    for f in det.faces:
+        if det.decided:
+            colour, label, thick = (PERSON, "the person", 3) if f is det.target else \
+                (OTHER, "not the person", 2)
+        else:
+            colour, label, thick = UNJUDGED, "face", 2
+        x, y, bw, bh = (int(round(v)) for v in f.box)
+        cv2.rectangle(img, (x, y), (x + bw, y + bh), colour, thick)
+        u, v = (int(round(c)) for c in f.mouth)
+        cv2.drawMarker(img, (u, v), colour, cv2.MARKER_CROSS, 14, 2)
+        _text(img, label, (x, max(14, y - 6)), colour)
+    shown = det.target if det.decided else (det.faces[0] if det.faces else None)
+    if shown is not None and getattr(shown, "mouth_ratio", None) is not None:
+        _text(img, f"mouth open {shown.mouth_ratio:.2f}", (8, h - 34), PERSON)
+    food = det.food
+    if food is not None and getattr(food, "region", None) is not None:
+        cv2.polylines(img, [np.round(food.region).astype(np.int32)], True, FOOD, 2)
+        if food.scoop_px is not None:
+            cv2.circle(img, tuple(int(round(c)) for c in food.scoop_px), 6, FOOD, 2)
+        c = np.round(food.region.mean(0)).astype(int)
+        _text(img, "food" if food.present else "bowl: no food", (int(c[0]) - 20, int(c[1])), FOOD)
+    faces = len(det.faces)
+    _text(img, caption + f"  {faces} face{'s' if faces != 1 else ''}", (8, h - 10), (230, 230, 230))
     return img
 
 
-def frame_jpeg(frame, quality: int = 80, faces=None) -> bytes:
-    """``frame`` (or ``None``) annotated and encoded as JPEG."""
+def frame_jpeg(frame, seq: int, det: Detections | None, quality: int = 80) -> bytes:
+    """Frame ``seq`` (or ``None``) with its detections, encoded as JPEG."""
     import cv2
 
-    img = annotate(frame, faces)
+    img = overlay(frame, seq, det)
     ok, buf = cv2.imencode(".jpg", img[..., ::-1], [cv2.IMWRITE_JPEG_QUALITY, quality])
     if not ok:                                 # pragma: no cover - OpenCV always encodes uint8
         raise RuntimeError("JPEG encoding failed")

@@ -14,8 +14,13 @@ own files:
 - an HTTP connection that has not completed a request within ``connections.slow_client_s``
   of opening (or of its previous answer) is closed: a client that dribbles its headers
   does not hold a descriptor for long;
-- at most half the bound are websockets (:meth:`Gate.websocket_ok`), so HTTP (a Stop is
-  a POST) always has the other half.
+- at most half the bound are long-lived connections — websockets and camera streams
+  (``GET /api/camera.mjpg``) together (:meth:`Gate.websocket_ok`, :meth:`Gate.stream_ok`) —
+  so short HTTP requests (a Stop is a POST) always have the other half; a camera stream is
+  plain HTTP, so it is also among the connections a newcomer over the bound closes (the
+  oldest first): a Stop is never refused for a stream;
+- a connection receiving its answer (a camera stream) is not a slow *client*: the sweep
+  closes only connections that have not completed a request.
 
 :func:`gated_h11` makes the uvicorn protocol class that applies it (``robobk serve``).
 """
@@ -47,6 +52,7 @@ class Gate:
         self._open: dict = {}         # transport -> [protocol, stamp], oldest first
         self.evicted = 0
         self.websockets = 0
+        self.streams = 0              # camera streams (long-lived HTTP answers)
 
     def _is_http(self, transport, proto) -> bool:
         # uvicorn hands an upgraded connection to a websocket protocol on the same transport
@@ -86,12 +92,19 @@ class Gate:
         self.prune()
         now = self._clock()
         for t, (p, stamp) in list(self._open.items()):
-            if self._is_http(t, p) and now - stamp > self.limits.slow_client_s:
+            if self._is_http(t, p) and not _answering(p) and now - stamp > self.limits.slow_client_s:
                 self._drop(t)
 
+    def _long_lived_ok(self) -> bool:
+        return self.websockets + self.streams < max(1, self.max_open // 2)
+
     def websocket_ok(self) -> bool:
-        """Room for one more websocket (at most half the bound)."""
-        return self.websockets < max(1, self.max_open // 2)
+        """Room for one more websocket (websockets and streams: at most half the bound)."""
+        return self._long_lived_ok()
+
+    def stream_ok(self) -> bool:
+        """Room for one more camera stream (the same half as the websockets)."""
+        return self._long_lived_ok()
 
     @property
     def open_count(self) -> int:
@@ -101,6 +114,12 @@ class Gate:
         while True:
             await asyncio.sleep(min(1.0, self.limits.slow_client_s / 2))
             self.sweep()
+
+
+def _answering(proto) -> bool:
+    """Is ``proto``'s connection receiving an answer it asked for (its request complete)?"""
+    cycle = getattr(proto, "cycle", None)
+    return bool(cycle is not None and cycle.response_started and not cycle.response_complete)
 
 
 def gated_h11(gate: Gate):

@@ -104,9 +104,8 @@ class PanelSession:
         self._last_refusal: dict | None = None
         self._why = ""                      # what led to the current place, in words
         self._last_fire_wall: float | None = None
-        self._frame = None
+        self._view = (0, None, None)     # (frame number, frame, its detections)
         self._frame_wall = 0.0
-        self._frame_period = 0.2
         self._published_at = 0.0
         self._error: str | None = None
         self.summary: dict | None = None
@@ -426,36 +425,58 @@ class PanelSession:
     # ------------------------------------------------------------------ camera
     def camera_frame(self):
         """The latest camera frame the loop took (``None`` without a camera)."""
-        return self._frame
+        return self._view[1]
 
     def camera_view(self):
-        """The latest frame and, when the actions see through vision on the plant's own
-        camera, the faces it found there (``None``: the page's vision looks itself)."""
-        frame = self._frame
-        v = getattr(getattr(self.asm.meal, "perception", None), "vision", None)
-        if v is None or getattr(self.asm, "camera", None) is not None:
-            return frame, None
-        seen = getattr(v, "_last_frame", None)      # the frame vision last looked at
-        if frame is None or seen is None or getattr(seen, "time", None) != frame.time:
-            return frame, []          # not this frame's: draw none (never a stale face box)
-        return frame, list(v.last_faces)
+        """``(seq, frame, detections)``: the latest frame the loop took, its number, and the
+        detections the actions' vision made of *that* frame (``None``: vision looked at
+        another frame, or the page shows a source the actions do not see —
+        :meth:`camera_own_look` then)."""
+        return self._view
+
+    @property
+    def stopped(self) -> bool:
+        """The session has been shut down (its loop no longer runs)."""
+        return self._stop.is_set()
+
+    def camera_own_look(self) -> bool:
+        """Does the page look at its frames itself (a ``--camera`` source on a simulated
+        arm, or actions that do not see through vision)?"""
+        return self._actions_vision() is None
+
+    def _actions_vision(self):
+        if getattr(self.asm, "camera", None) is not None:
+            return None
+        return getattr(getattr(self.asm.meal, "perception", None), "vision", None)
 
     def _grab_frame(self) -> None:
+        """Take a frame (at most ``camera.FPS`` a second) with its detections, in the loop's
+        thread: the actions' vision has looked (or not) at the plant's frame already."""
+        from .camera import FPS, perceived
+
         now = time.monotonic()
-        if now - self._frame_wall < self._frame_period:
+        if now - self._frame_wall < 1.0 / FPS:
             return
         self._frame_wall = now
         src = getattr(self.asm, "camera", None)
         if src is not None:                      # --camera: the page shows that source
             f = src.read()
-            if f is not None:
-                self._frame = f
+            if f is not None and not (self._view[1] is not None and f.time == self._view[1].time):
+                self._view = (self._view[0] + 1, f, None)
             return
         f = self.asm.plant.camera_frame()
-        if f is not None and getattr(f, "image", None) is not None:
+        seq, last, _ = self._view
+        same = f is not None and last is not None and f.time == last.time
+        if not same:                             # a new exposure: a new frame number
+            seq += 1
+        v = self._actions_vision()
+        det = perceived(v, f, seq) if v is not None else None
+        if same:
+            f = last                             # vision may have looked at it since
+        elif f is not None and getattr(f, "image", None) is not None:
             import dataclasses
             f = dataclasses.replace(f, image=f.image.copy())
-        self._frame = f
+        self._view = (seq, f, det)               # one assignment: read whole by the page
 
     # ------------------------------------------------------------------ the loop
     def _run(self) -> None:

@@ -26,7 +26,19 @@ from .params import VisionParams, load_vision_params
 from .servo import pixel_offset
 from .tracking import FaceTrack
 
-__all__ = ["Vision", "annotate", "FaceSeen"]
+__all__ = ["Vision", "annotate", "FaceSeen", "Looked"]
+
+
+class Looked:
+    """What vision made of one frame, stamped with the frame's time (the panel draws it only
+    over that frame): every face, and — when the target rule ran on it (``decided``) — the
+    person's face (``target``, or ``None``) and the others."""
+
+    __slots__ = ("time", "faces", "decided", "target", "others")
+
+    def __init__(self, time, faces, decided=False, target=None, others=()):
+        self.time, self.faces, self.decided = time, tuple(faces), decided
+        self.target, self.others = target, tuple(others)
 
 
 class FaceSeen:
@@ -58,6 +70,8 @@ class Vision:
         self.frames = 0
         self.last_faces: list = []
         self.last_food = None
+        self.looked: Looked | None = None       # the last frame's faces, stamped
+        self.looked_food = None                 # (frame time, the food detection)
         self._last_frame = None
         self._tracked = None
         self._pixels = (None, None)     # (frame, its pinhole image)
@@ -114,8 +128,11 @@ class Vision:
         self.frames += 1
         self.last_faces = self.detector.detect(self.pixels(frame), fx=self.camera.fx)
         chosen = self.last_faces
+        self.looked = Looked(frame.time, self.last_faces)
         if self.target is not None and q is not None:
             chosen = self.target.choose(self.last_faces, q, frame.time)
+            self.looked = Looked(frame.time, self.last_faces, True,
+                                 chosen[0] if chosen else None, self.target.others)
         self._tracked = self.track.update(chosen, frame.time)
         if self.target is not None and self._tracked is not None:
             self.target.confirmed(self._tracked)
@@ -136,6 +153,7 @@ class Vision:
         X_WC = camera_pose(q, self.camera, self.arm)
         self.last_food = find_food(self.pixels(frame), self.camera, X_WC, bowl_W, radius_m,
                                    self.params.food)
+        self.looked_food = (frame.time, self.last_food)
         return self.last_food
 
     def predicted_pixel(self, q, point_W):

@@ -66,11 +66,29 @@ mutations:
     mechanism: an HTTP connection that completes no request within slow_client_s is closed
     file: robobk/panel/gate.py
     find: |
-      if self._is_http(t, p) and now - stamp > self.limits.slow_client_s:
+      if self._is_http(t, p) and not _answering(p) and now - stamp > self.limits.slow_client_s:
     replace: |
       if False:
     kills:
       - tests/robobk/panel/test_panel_hostile.py::test_the_gate_keeps_the_newest_connection_and_closes_slow_ones
+  - id: panel-gate-streams-share-the-half
+    mechanism: camera streams count with the websockets against half the connection bound (HTTP, a Stop, keeps the other half)
+    file: robobk/panel/gate.py
+    find: |
+      return self.websockets + self.streams < max(1, self.max_open // 2)
+    replace: |
+      return self.websockets < max(1, self.max_open // 2)
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_camera_streams_share_the_websockets_half_and_never_keep_a_stop_out
+  - id: panel-gate-streams-are-not-slow-clients
+    mechanism: a connection receiving its answer (a camera stream) is not swept as a slow client
+    file: robobk/panel/gate.py
+    find: |
+      return bool(cycle is not None and cycle.response_started and not cycle.response_complete)
+    replace: |
+      return False
+    kills:
+      - tests/robobk/panel/test_panel_hostile.py::test_camera_streams_share_the_websockets_half_and_never_keep_a_stop_out
   - id: panel-pairing-code-once
     mechanism: a pairing code is exchanged for the cookie once; after each use and after 5 wrong tries a new one replaces it
     file: robobk/panel/pairing.py
@@ -90,11 +108,20 @@ mutations:
     kills:
       - tests/robobk/panel/test_panel_units.py::test_a_pairing_code_works_once_and_a_guesser_gets_few_tries
   - id: panel-camera-no-stale-faces
-    mechanism: the camera view draws only the faces vision found in the frame shown (never an older frame's)
-    file: robobk/panel/session.py
+    mechanism: the camera view draws a frame's detections only over that frame (its number and time), never an older frame's
+    file: robobk/panel/camera.py
     find: |
-      if frame is None or seen is None or getattr(seen, "time", None) != frame.time:
+      mine = det is not None and det.seq == seq and det.time == frame.time
     replace: |
-      if frame is None:
+      mine = det is not None
     kills:
-      - tests/robobk/panel/test_panel_hostile.py::test_the_camera_view_draws_only_the_current_frames_faces
+      - tests/robobk/panel/test_panel_camera.py::test_the_overlay_of_frame_n_uses_only_frame_ns_detections
+  - id: panel-camera-takes-vision-of-another-frame
+    mechanism: the panel takes the actions' detections for a frame only when vision looked at that frame (its time)
+    file: robobk/panel/camera.py
+    find: |
+      if frame is None or looked is None or looked.time != frame.time:
+    replace: |
+      if frame is None or looked is None:
+    kills:
+      - tests/robobk/panel/test_panel_camera.py::test_the_food_region_is_drawn_from_the_food_detector_of_that_frame

@@ -139,7 +139,7 @@
     const now = Date.now();        // the wall clock, as the server stamps a firing (time.time())
     if (first) {
       perf.firstState = performance.now();
-      $("camera").src = "/api/camera.jpg?t=" + Date.now();   // after the first live state
+      $("camera").src = "/api/camera.mjpg?t=" + Date.now();  // after the first live state
     }
     if (st.fired_wall && st.fired_wall !== fired) perf.latencies.push(now - st.fired_wall * 1000);
     scan.refresh();
@@ -326,8 +326,8 @@
       if (state) highlight(state.place);
     });
     const cam = $("camera");
-    cam.addEventListener("load", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 200));
-    cam.addEventListener("error", () => setTimeout(() => { cam.src = "/api/camera.jpg?t=" + Date.now(); }, 1000));
+    // the stream plays in the <img> as it comes; refused or ended, it is asked for again
+    cam.addEventListener("error", () => setTimeout(() => { cam.src = "/api/camera.mjpg?t=" + Date.now(); }, 1000));
     $("switch-mode").addEventListener("click", () => setSwitch(!(scan.on && !scan.two), false));
     $("two-switch-mode").addEventListener("click", () => setSwitch(!scan.two, true));
     let stored = null, two = null;

@@ -170,6 +170,37 @@ def test_the_gate_keeps_the_newest_connection_and_closes_slow_ones():
     assert [k for k in socks if not k.closed] == [socks[0], socks[-1]]
 
 
+def test_camera_streams_share_the_websockets_half_and_never_keep_a_stop_out():
+    """A camera stream is a long-lived HTTP answer: not swept as a slow client, counted with
+    the websockets against half the bound, and closed (the oldest first) for a newcomer."""
+    from types import SimpleNamespace
+
+    t = [0.0]
+    g = Gate(Connections(max_open=16, reserve_fds=64, slow_client_s=5.0), clock=lambda: t[0],
+             nofile=1024)
+    g.websockets = 5
+    for _ in range(3):                                   # the pages' camera views
+        assert g.stream_ok()
+        g.streams += 1
+    assert not g.stream_ok() and not g.websocket_ok()    # 5 + 3 = half of 16
+    streams = [Sock() for _ in range(3)]
+    for k in streams:
+        k.cycle = SimpleNamespace(response_started=True, response_complete=False)
+        g.admit(k, k)
+    silent = Sock()
+    silent.cycle = SimpleNamespace(response_started=True, response_complete=True)
+    g.admit(silent, silent)                              # answered, then silent: a slow client
+    t[0] += 6.0
+    g.sweep()
+    assert not any(k.closed for k in streams) and silent.closed
+    others = [Sock() for _ in range(13)]
+    for k in others:
+        g.admit(k, k)
+    stop = Sock()
+    g.admit(stop, stop)                                  # over the bound: a Stop comes in
+    assert not stop.closed and streams[0].closed
+
+
 def _wait(s, place, timeout=30.0):
     assert s.wait_for(lambda st: st["place"] == place, timeout), (place, s.state()["place"])
 
@@ -207,22 +238,3 @@ def test_the_meal_ends_after_its_bites_and_done_eating_ends_it_early(panel):
     assert trail[-2:] in ([f"u10_{p}_X9", f"u10_X9_X0_from_{p}"] for p in ("X1", "X2", "X3")), \
         trail[-4:]
     assert trail.count("u6_X6_X7") == 2 and trail.count("u10_X7_X0") == 2
-
-
-def test_the_camera_view_draws_only_the_current_frames_faces(panel):
-    """A face vision found in an older frame is not drawn over the current one."""
-    from dataclasses import replace
-    from types import SimpleNamespace
-
-    from robobk.plants import CameraFrame
-
-    s, _ = panel
-    old, now = CameraFrame(1.0, None, {}), CameraFrame(2.0, None, {})
-    face = object()
-    # the actions' vision as the session reads it: the frame it last looked at, its faces
-    s.asm.meal.perception = SimpleNamespace(vision=SimpleNamespace(_last_frame=old,
-                                                                   last_faces=[face]))
-    s._frame = now
-    assert s.camera_view() == (now, [])
-    s._frame = replace(old)                  # the session's copy of the frame vision saw
-    assert s.camera_view()[1] == [face]
