@@ -28,7 +28,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from . import (arm_model, firmware, model_checker, model_checker_counters, panel, safety, sim,
+from . import (arm_model, camera, firmware, model_checker, model_checker_counters, panel, safety, sim,
                sim_campaign, startup, vision, voice)
 
 #: (name, title, module, its benchmark function)
@@ -42,6 +42,8 @@ SECTIONS = [
     ("sim", "Supervisor and simulated meal", sim, sim.bench_sim),
     ("firmware", "Firmware (simulated cycles under simavr)", firmware, firmware.bench_firmware),
     ("panel", "Web panel (page liveness)", panel, panel.bench_panel),
+    ("camera", "Web panel: the camera view (frames per second to the page)", camera,
+     camera.bench_camera),
     ("vision", "Vision (detectors, servoing, camera meal)", vision, vision.bench_vision),
     ("voice", "Voice commands (keyword spotting in noise and babble)", voice, voice.bench_voice),
     ("safety", "Reliability (fault campaign, fuzzing)", safety, safety.bench_safety),

@@ -49,8 +49,9 @@ class CameraFeed:
             if det is None and self.session.camera_own_look() and frame is not None:
                 from ..feeding.mouth import _LOCK, vision
 
+                v = vision()                  # takes _LOCK itself: outside it
                 with _LOCK:
-                    det = own_look(vision(), frame, seq)
+                    det = own_look(v, frame, seq)
             jpeg = frame_jpeg(frame, seq, det, self.quality)
             self._last = (view, jpeg)
             self.encoded += 1

@@ -213,3 +213,39 @@ def test_the_page_has_no_serious_accessibility_finding(server, page):
     page.keyboard.press("Tab")
     outline = page.evaluate("getComputedStyle(document.activeElement).outlineStyle")
     assert outline != "none"
+
+
+#: counts the view's pixels in the drawing colour of the person's face (robobk.panel.camera
+#: PERSON, pure green; JPEG moves it a little)
+PERSON_PIXELS = """() => {
+    const img = document.getElementById('camera');
+    if (!img.naturalWidth) return -1;
+    const c = document.createElement('canvas');
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    const g = c.getContext('2d'); g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4)
+        if (d[i + 1] > 200 && d[i] < 70 && d[i + 2] < 70) n++;
+    return n;
+}"""
+
+
+def test_the_page_streams_the_camera_and_marks_the_persons_face(tmp_path, page):
+    """The Drake arm's rendered camera on the page as a stream; once the actions' vision has
+    found the person in the seat (the face search), the view marks that face."""
+    server = serve(tmp_path, "--plant", "drake", time_scale=4.0, bites=1)
+    try:
+        page.goto(server.url + "/")
+        expect(status(page)).to_have_text(re.compile(r"^X0"), timeout=WAIT)
+        cam = page.locator("#camera")
+        expect(cam).to_have_attribute("src", re.compile(r"/api/camera\.mjpg"))
+        page.wait_for_function("document.getElementById('camera').naturalWidth === 640",
+                               timeout=WAIT)
+        assert page.evaluate(PERSON_PIXELS) < 50       # parked: the person is not judged yet
+        button(page, "Start meal").click()
+        page.wait_for_function(PERSON_PIXELS.replace("return n;", "return n > 150;"),
+                               timeout=WAIT, polling=100)
+        assert server.state()["place"] in ("X4", "X5", "X6"), server.state()["place"]
+    finally:
+        server.stop()
