@@ -106,6 +106,7 @@ class PanelSession:
         self._last_fire_wall: float | None = None
         self._view = (0, None, None)     # (frame number, frame, its detections)
         self._frame_wall = 0.0
+        self._watched = time.monotonic()  # when the page last asked for a frame
         self._published_at = 0.0
         self._error: str | None = None
         self.summary: dict | None = None
@@ -431,7 +432,10 @@ class PanelSession:
         """``(seq, frame, detections)``: the latest frame the loop took, its number, and the
         detections the actions' vision made of *that* frame (``None``: vision looked at
         another frame, or the page shows a source the actions do not see —
-        :meth:`camera_own_look` then)."""
+        :meth:`camera_own_look` then).  Asking is watching: the loop takes frames only while
+        someone asked within the last second (a render costs; nobody watching, none is made
+        for the page)."""
+        self._watched = time.monotonic()
         return self._view
 
     @property
@@ -455,7 +459,7 @@ class PanelSession:
         from .camera import FPS, perceived
 
         now = time.monotonic()
-        if now - self._frame_wall < 1.0 / FPS:
+        if now - self._frame_wall < 1.0 / FPS or now - self._watched > 1.0:
             return
         self._frame_wall = now
         src = getattr(self.asm, "camera", None)
