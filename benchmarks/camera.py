@@ -136,6 +136,23 @@ def _stops(url, n):
             "max_ms": round(max(stop_ms), 1), "streams_open": len(streams)}
 
 
+def _render_ms(n):
+    """The Drake camera's render of one frame (what bounds the simulated arm's view)."""
+    from robobk.panel.assembly import assemble
+    from robobk.panel.camera import FPS
+
+    plant = assemble(plant="drake", bites=1).plant
+    ts = []
+    for _ in range(n):
+        plant.advance(1.0 / FPS)
+        t = time.perf_counter()
+        plant.camera_frame()
+        ts.append(1000 * (time.perf_counter() - t))
+    q = statistics.quantiles(ts, n=10)
+    return {"n": n, "median_ms": round(statistics.median(ts), 1), "p10_ms": round(q[0], 1),
+            "p90_ms": round(q[-1], 1)}
+
+
 def bench_camera(quick: bool = False) -> dict:
     """Frames per second to the page (see the module notes); ``quick``: shorter reads."""
     import httpx
@@ -144,7 +161,7 @@ def bench_camera(quick: bool = False) -> dict:
     from robobk.vision.sources import open_source
 
     secs = 5 if quick else 15
-    out = {}
+    out = {"render": _render_ms(10 if quick else 30)}
     url, session, stop = _serve(assemble(plant="drake", bites=1))
     try:
         out["drake_idle"] = _read_stream(url, secs)
@@ -179,6 +196,9 @@ def to_markdown(r: dict) -> str:
         rows.append(f"| {name} | {x['fps']} | {x.get('gap_median_ms')} ms ({x.get('gap_p10_ms')}–"
                     f"{x.get('gap_p90_ms')}, {x.get('gap_max_ms')}) | {x['frames']} | "
                     f"≥ {TARGETS['fps']:g} ({ok}) |")
+    d = r["render"]
+    rows += ["", f"One Drake render of the arm camera (640 × 480): median {d['median_ms']} ms "
+             f"(p10–p90 {d['p10_ms']}–{d['p90_ms']}, n {d['n']}), in the same run."]
     s = r["stop_with_streams"]
     rows += ["", f"Stop (`POST /api/events` u8) with {s['streams_open']} camera streams open: "
              f"median {s['median_ms']} ms, max {s['max_ms']} ms over {s['n']}.",

@@ -454,16 +454,20 @@ class PanelSession:
         return getattr(getattr(self.asm.meal, "perception", None), "vision", None)
 
     def _grab_frame(self) -> None:
-        """Take a frame (at most ``camera.FPS`` a second) with its detections, in the loop's
-        thread: the actions' vision has looked (or not) at the plant's frame already."""
+        """Take a frame with its detections, in the loop's thread: the actions' vision has
+        looked (or not) at the plant's frame already.  The plant renders at its own camera
+        rate (``camera.FPS`` under the panel) whenever a frame is due; a ``--camera`` source
+        is read at most ``camera.FPS`` times a second."""
         from .camera import FPS, perceived
 
         now = time.monotonic()
-        if now - self._frame_wall < 1.0 / FPS or now - self._watched > 1.0:
+        if now - self._watched > 1.0:
             return
-        self._frame_wall = now
         src = getattr(self.asm, "camera", None)
         if src is not None:                      # --camera: the page shows that source
+            if now - self._frame_wall < 1.0 / FPS:
+                return
+            self._frame_wall = now
             f = src.read()
             if f is not None and not (self._view[1] is not None and f.time == self._view[1].time):
                 self._view = (self._view[0] + 1, f, None)
