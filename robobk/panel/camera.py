@@ -66,12 +66,34 @@ def perceived(vision, frame, seq: int) -> Detections | None:
     return Detections(seq, frame.time, looked.faces, looked.decided, looked.target, food)
 
 
-def own_look(vision, frame, seq: int) -> Detections | None:
-    """The panel's own look at ``frame`` (a source the actions do not see): its faces,
-    not judged by the target rule."""
+def own_look(vision, frame, seq: int, q=None, perception=None) -> Detections | None:
+    """The panel's own look at ``frame`` (one the actions' vision did not look at), with its
+    own ``vision`` (a detector of the panel's: the actions' keeps its own tracking state).
+
+    With ``perception`` (the actions' :class:`~robobk.vision.perception.CameraPerception`, on
+    the same camera) and the joints ``q`` the arm reported with the frame: its target rule
+    judges the faces (:meth:`~robobk.vision.target.TargetSelector.judge`, which changes
+    nothing) and the food is looked for in the bowl's region
+    (:func:`~robobk.vision.food.find_food`).  Without: the faces, not judged."""
     if frame is None or getattr(frame, "image", None) is None:
         return None
-    return Detections(seq, frame.time, tuple(vision.faces(frame)))
+    faces = tuple(vision.faces(frame))
+    pv = getattr(perception, "vision", None)
+    if pv is None or q is None:
+        return Detections(seq, frame.time, faces)
+    target, decided = None, False
+    if pv.target is not None:
+        target, _ = pv.target.judge(faces, q)
+        decided = True
+    from ..vision.camera import camera_pose
+    from ..vision.food import find_food
+
+    food = find_food(vision.pixels(frame), pv.camera, camera_pose(q, pv.camera, perception.arm),
+                     perception.bowl_W, pv.params.food.bowl_radius_m, pv.params.food)
+    h, w = frame.image.shape[:2]
+    if food.region is None or not (0 <= food.region[:, 0].mean() < w and 0 <= food.region[:, 1].mean() < h):
+        food = None                               # the bowl is not in view
+    return Detections(seq, frame.time, faces, decided, target, food)
 
 
 def _text(img, text, org, colour, scale=0.55):
@@ -112,7 +134,8 @@ def overlay(frame, seq: int, det: Detections | None) -> np.ndarray:
         _text(img, label, (x, max(14, y - 6)), colour)
     shown = det.target if det.decided else (det.faces[0] if det.faces else None)
     if shown is not None and getattr(shown, "mouth_ratio", None) is not None:
-        _text(img, f"mouth open {shown.mouth_ratio:.2f}", (8, h - 34), PERSON)
+        _text(img, f"mouth open {shown.mouth_ratio:.2f}", (8, h - 34),
+              PERSON if shown is det.target else UNJUDGED)
     food = det.food
     if food is not None and getattr(food, "region", None) is not None:
         cv2.polylines(img, [np.round(food.region).astype(np.int32)], True, FOOD, 2)

@@ -32,6 +32,8 @@ import time
 from collections import OrderedDict
 from typing import Callable
 
+import numpy as np
+
 from .config import PanelConfig, load_panel_config
 from .control import ControlSeat, HeartbeatWatch
 
@@ -104,7 +106,7 @@ class PanelSession:
         self._last_refusal: dict | None = None
         self._why = ""                      # what led to the current place, in words
         self._last_fire_wall: float | None = None
-        self._view = (0, None, None)     # (frame number, frame, its detections)
+        self._view = (0, None, None, None)   # (frame number, frame, its detections, joints)
         self._frame_wall = 0.0
         self._watched = time.monotonic()  # when the page last asked for a frame
         self._published_at = 0.0
@@ -429,12 +431,12 @@ class PanelSession:
         return self._view[1]
 
     def camera_view(self):
-        """``(seq, frame, detections)``: the latest frame the loop took, its number, and the
+        """``(seq, frame, detections, q)``: the latest frame the loop took, its number, the
         detections the actions' vision made of *that* frame (``None``: vision looked at
-        another frame, or the page shows a source the actions do not see —
-        :meth:`camera_own_look` then).  Asking is watching: the loop takes frames only while
-        someone asked within the last second (a render costs; nobody watching, none is made
-        for the page)."""
+        another frame, or the page shows a source the actions do not see) and the joints the
+        arm reported with it.  Asking is watching: the loop takes frames only while someone
+        asked within the last second (a render costs; nobody watching, none is made for the
+        page)."""
         self._watched = time.monotonic()
         return self._view
 
@@ -443,10 +445,11 @@ class PanelSession:
         """The session has been shut down (its loop no longer runs)."""
         return self._stop.is_set()
 
-    def camera_own_look(self) -> bool:
-        """Does the page look at its frames itself (a ``--camera`` source on a simulated
-        arm, or actions that do not see through vision)?"""
-        return self._actions_vision() is None
+    def camera_perception(self):
+        """The actions' perception when it sees through vision on the camera the page shows
+        (its target rule judges the page's faces), else ``None``."""
+        return getattr(self.asm.meal, "perception", None) if self._actions_vision() is not None \
+            else None
 
     def _actions_vision(self):
         if getattr(self.asm, "camera", None) is not None:
@@ -470,10 +473,10 @@ class PanelSession:
             self._frame_wall = now
             f = src.read()
             if f is not None and not (self._view[1] is not None and f.time == self._view[1].time):
-                self._view = (self._view[0] + 1, f, None)
+                self._view = (self._view[0] + 1, f, None, None)
             return
         f = self.asm.plant.camera_frame()
-        seq, last, _ = self._view
+        seq, last = self._view[:2]
         same = f is not None and last is not None and f.time == last.time
         if not same:                             # a new exposure: a new frame number
             seq += 1
@@ -484,7 +487,8 @@ class PanelSession:
         elif f is not None and getattr(f, "image", None) is not None:
             import dataclasses
             f = dataclasses.replace(f, image=f.image.copy())
-        self._view = (seq, f, det)               # one assignment: read whole by the page
+        q = np.array(self.asm.plant.joint_state().q, float)   # the arm's report, with the frame
+        self._view = (seq, f, det, q)            # one assignment: read whole by the page
 
     # ------------------------------------------------------------------ the loop
     def _run(self) -> None:

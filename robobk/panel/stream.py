@@ -4,7 +4,9 @@ The page's ``<img>`` shows the stream as it comes (every browser plays
 ``multipart/x-mixed-replace``): a new frame is sent as soon as the panel has taken one
 (:meth:`~robobk.panel.session.PanelSession.camera_view`, at most
 :data:`~robobk.panel.camera.FPS` a second), each drawn with its own frame's detections
-(:func:`~robobk.panel.camera.overlay`).  A frame is encoded once, whoever watches
+(:func:`~robobk.panel.camera.overlay`): the actions' detections when their vision looked
+at that frame, else the panel's own look at it (:func:`~robobk.panel.camera.own_look`,
+judged by the actions' target rule).  A frame is encoded once, whoever watches
 (:class:`CameraFeed`).
 
 The stream is one of the server's bounded connections (:mod:`robobk.panel.gate`): it is
@@ -37,23 +39,25 @@ class CameraFeed:
         self._lock = threading.Lock()
         self._last = (None, None)             # (the view encoded, its JPEG)
         self.encoded = 0
+        self.last_detections = None           # what the last frame encoded was drawn with
 
     def jpeg(self) -> tuple[int, bytes]:
         """``(frame number, JPEG)`` of the latest frame."""
         with self._lock:
             view = self.session.camera_view()
-            seq, frame, det = view
+            seq, frame, det, q = view
             last, jpeg = self._last
             if last is not None and all(a is b for a, b in zip(last, view)):
                 return seq, jpeg
-            if det is None and self.session.camera_own_look() and frame is not None:
+            if det is None and frame is not None:   # the actions did not look: the panel does
                 from ..feeding.mouth import _LOCK, vision
 
                 v = vision()                  # takes _LOCK itself: outside it
                 with _LOCK:
-                    det = own_look(v, frame, seq)
+                    det = own_look(v, frame, seq, q, self.session.camera_perception())
             jpeg = frame_jpeg(frame, seq, det, self.quality)
             self._last = (view, jpeg)
+            self.last_detections = det
             self.encoded += 1
             return seq, jpeg
 

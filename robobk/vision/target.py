@@ -126,27 +126,49 @@ class TargetSelector:
         self.target_shape = None    # the held target's face shape (followed)
         self.shape_rejects = 0      # faces at the target's place refused for their shape
 
-    def choose(self, faces, q, now: float) -> list:
-        """The target face of this frame as a list (empty: none); sets :attr:`others`."""
-        placed = []
+    def _placed(self, faces, q) -> list:
+        out = []
         for f in faces or ():
             p = self.place(f, q)
-            placed.append((f, None if p is None else np.asarray(p, float)))
-        best = None
+            out.append((f, None if p is None else np.asarray(p, float)))
+        return out
+
+    def _pick(self, placed, held, target_W):
+        """(the nearest face the rule takes, or None, as (distance, face, place); how many
+        were refused for their shape) — ``held``/``target_W``: the state to judge by."""
+        best, rejects = None, 0
         for f, p in placed:
             if p is None or not self.in_seat(p):
                 continue                                # only ever a face in the seat
-            if self.held:                               # ... and, once held, the same face
-                d = float(np.linalg.norm(p - self.target_W))
+            if held:                                    # ... and, once held, the same face
+                d = float(np.linalg.norm(p - target_W))
                 if d > self.p.match_m:
                     continue
                 if not self.same_shape(f):
-                    self.shape_rejects += 1
+                    rejects += 1
                     continue
             else:
                 d = float(np.linalg.norm(p - self.seat_W))
             if best is None or d < best[0]:
                 best = (d, f, p)
+        return best, rejects
+
+    def judge(self, faces, q):
+        """``(target, others)``: the face :meth:`choose` would take in a frame of ``faces``
+        at ``q``, and the rest — without following it (no state changes: for a viewer, e.g.
+        the panel's camera view, from any thread)."""
+        held, target_W = self.held, self.target_W
+        if target_W is None:
+            held = False
+        best, _ = self._pick(self._placed(faces, q), held, target_W)
+        target = None if best is None else best[1]
+        return target, [f for f in faces or () if f is not target]
+
+    def choose(self, faces, q, now: float) -> list:
+        """The target face of this frame as a list (empty: none); sets :attr:`others`."""
+        placed = self._placed(faces, q)
+        best, rejects = self._pick(placed, self.held, self.target_W)
+        self.shape_rejects += rejects
         self.target = None if best is None else best[1]
         self.others = [f for f, _ in placed if f is not self.target]
         if self.others:

@@ -83,3 +83,23 @@ def test_the_food_region_is_drawn_from_the_food_detector_of_that_frame():
     assert perceived(v, _frame(5.0), 1).food is None
     v.looked = Looked(4.9, [FACE])                 # vision last looked at an older frame
     assert perceived(v, _frame(5.0), 1) is None
+
+
+def test_the_panels_own_look_is_judged_by_the_target_rule_without_changing_it():
+    """The frames the actions' vision did not look at: the panel asks the same rule which
+    face is the person (judge), and the rule's state (held target, its place) is untouched."""
+    from robobk.vision.target import TargetParams, TargetSelector
+
+    sel = TargetSelector(TargetParams(), seat_W=(0.3, 0.0, 0.3),
+                         place=lambda f, q: np.array([0.3 + f.mouth[0] / 1000, 0.0, 0.3]))
+    person, carer = Face((0, 0, 9, 9), (0.0, 0.0), 0.9), Face((0, 0, 9, 9), (200.0, 0.0), 0.99)
+    assert sel.judge([carer, person], None) == (person, [carer])
+    assert sel.target is None and sel.others == [] and not sel.held
+    sel.choose([person], None, 0.0)
+    sel.confirmed(person)                                  # held at mouth u = 0
+    moved = Face((0, 0, 9, 9), (50.0, 0.0), 0.9)          # 5 cm from it: still in the seat
+    before = (sel.target_W.copy(), sel.target, list(sel.others))
+    assert sel.judge([moved, carer], None) == (moved, [carer])
+    assert (sel.target_W == before[0]).all() and sel.target is before[1] and sel.others == before[2]
+    far = Face((0, 0, 9, 9), (75.0, 0.0), 0.9)            # 7.5 cm from the held place: not it
+    assert sel.judge([far], None) == (None, [far])
