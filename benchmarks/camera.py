@@ -68,7 +68,7 @@ def _read_stream(url, seconds, until=None):
     """Parts of the camera stream received over ``seconds`` (or until ``until()``)."""
     import httpx
 
-    stamps = []
+    stamps, cpu0 = [], time.process_time()
     with httpx.stream("GET", url + "/api/camera.mjpg", timeout=10) as r:
         assert r.status_code == 200, r.status_code
         t0 = None
@@ -80,7 +80,11 @@ def _read_stream(url, seconds, until=None):
                 t0 = stamps[0]
             if t0 is not None and (now - t0 > seconds or (until is not None and until())):
                 break
-    return _fps(stamps[1:])         # the first part waits for the connection
+    out = _fps(stamps[1:])          # the first part waits for the connection
+    # the process's CPU (server, meal loop, renderer, this reader) per frame: what the view
+    # costs whatever else the machine runs
+    out["cpu_ms_per_frame"] = round(1000 * (time.process_time() - cpu0) / max(1, len(stamps)), 1)
+    return out
 
 
 def _fps(stamps):
@@ -186,7 +190,8 @@ def bench_camera(quick: bool = False) -> dict:
 
 
 def to_markdown(r: dict) -> str:
-    rows = ["| view | frames/s | gap median (p10–p90, max) | frames | target |", "|---|---|---|---|---|"]
+    rows = ["| view | frames/s | gap median (p10–p90, max) | frames | CPU per frame | target |",
+            "|---|---|---|---|---|---|"]
     names = {"drake_idle": "simulated arm, parked (Drake render each frame)",
              "drake_meal": "simulated arm, during a 1-bite meal",
              "video_source": "ideal plant + 30 frames/s video (`--camera`), page's own detector"}
@@ -195,6 +200,7 @@ def to_markdown(r: dict) -> str:
         ok = "meets" if r["pass"][k] else "**misses**"
         rows.append(f"| {name} | {x['fps']} | {x.get('gap_median_ms')} ms ({x.get('gap_p10_ms')}–"
                     f"{x.get('gap_p90_ms')}, {x.get('gap_max_ms')}) | {x['frames']} | "
+                    f"{x.get('cpu_ms_per_frame')} ms | "
                     f"≥ {TARGETS['fps']:g} ({ok}) |")
     d = r["render"]
     rows += ["", f"One Drake render of the arm camera (640 × 480): median {d['median_ms']} ms "

@@ -28,6 +28,7 @@ from .camera import FPS, frame_jpeg, own_look
 __all__ = ["CameraFeed", "camera_routes", "BOUNDARY"]
 
 BOUNDARY = "robobk-frame"
+LOOK_WAIT_S = 0.03      # how long a frame waits for the panel's own look at it
 
 
 class CameraFeed:
@@ -40,6 +41,9 @@ class CameraFeed:
         self._last = (None, None)             # (the view encoded, its JPEG)
         self.encoded = 0
         self.last_detections = None           # what the last frame encoded was drawn with
+        self._pool = None                     # the panel's own look, one frame at a time
+        self._look = None
+        self._look_seq = None
 
     def jpeg(self) -> tuple[int, bytes]:
         """``(frame number, JPEG)`` of the latest frame."""
@@ -50,16 +54,39 @@ class CameraFeed:
             if last is not None and all(a is b for a, b in zip(last, view)):
                 return seq, jpeg
             if det is None and frame is not None:   # the actions did not look: the panel does
-                from ..feeding.mouth import _LOCK, vision
-
-                v = vision()                  # takes _LOCK itself: outside it
-                with _LOCK:
-                    det = own_look(v, frame, seq, q, self.session.camera_perception())
+                det = self._own_look(seq, frame, q)
             jpeg = frame_jpeg(frame, seq, det, self.quality)
             self._last = (view, jpeg)
             self.last_detections = det
             self.encoded += 1
             return seq, jpeg
+
+
+    def _own_look(self, seq, frame, q):
+        """The panel's own detections of frame ``seq`` if they are ready within
+        ``LOOK_WAIT_S`` (a face followed takes a few ms; a search of a frame without a face
+        longer): the look runs in its own thread and never holds the stream back — a frame
+        whose look is not done is sent without detections (and says so)."""
+        import concurrent.futures as cf
+
+        if self._look is None or (self._look.done() and self._look_seq != seq):
+            if self._pool is None:
+                self._pool = cf.ThreadPoolExecutor(1, thread_name_prefix="panel-look")
+            self._look_seq = seq
+            self._look = self._pool.submit(self._look_at, seq, frame, q)
+        if self._look_seq != seq:
+            return None                         # still looking at an older frame
+        try:
+            return self._look.result(timeout=LOOK_WAIT_S)
+        except cf.TimeoutError:
+            return None
+
+    def _look_at(self, seq, frame, q):
+        from ..feeding.mouth import _LOCK, vision
+
+        v = vision()                            # takes _LOCK itself: outside it
+        with _LOCK:
+            return own_look(v, frame, seq, q, self.session.camera_perception())
 
 
 def _part(jpeg: bytes) -> bytes:
