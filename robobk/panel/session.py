@@ -32,6 +32,8 @@ import time
 from collections import OrderedDict
 from typing import Callable
 
+import numpy as np
+
 from .config import PanelConfig, load_panel_config
 from .control import ControlSeat, HeartbeatWatch
 
@@ -104,9 +106,9 @@ class PanelSession:
         self._last_refusal: dict | None = None
         self._why = ""                      # what led to the current place, in words
         self._last_fire_wall: float | None = None
-        self._frame = None
+        self._view = (0, None, None, None)   # (frame number, frame, its detections, joints)
         self._frame_wall = 0.0
-        self._frame_period = 0.2
+        self._watched = time.monotonic()  # when the page last asked for a frame
         self._published_at = 0.0
         self._error: str | None = None
         self.summary: dict | None = None
@@ -426,36 +428,67 @@ class PanelSession:
     # ------------------------------------------------------------------ camera
     def camera_frame(self):
         """The latest camera frame the loop took (``None`` without a camera)."""
-        return self._frame
+        return self._view[1]
 
     def camera_view(self):
-        """The latest frame and, when the actions see through vision on the plant's own
-        camera, the faces it found there (``None``: the page's vision looks itself)."""
-        frame = self._frame
-        v = getattr(getattr(self.asm.meal, "perception", None), "vision", None)
-        if v is None or getattr(self.asm, "camera", None) is not None:
-            return frame, None
-        seen = getattr(v, "_last_frame", None)      # the frame vision last looked at
-        if frame is None or seen is None or getattr(seen, "time", None) != frame.time:
-            return frame, []          # not this frame's: draw none (never a stale face box)
-        return frame, list(v.last_faces)
+        """``(seq, frame, detections, q)``: the latest frame the loop took, its number, the
+        detections the actions' vision made of *that* frame (``None``: vision looked at
+        another frame, or the page shows a source the actions do not see) and the joints the
+        arm reported with it.  Asking is watching: the loop takes frames only while someone
+        asked within the last second (a render costs; nobody watching, none is made for the
+        page)."""
+        self._watched = time.monotonic()
+        return self._view
+
+    @property
+    def stopped(self) -> bool:
+        """The session has been shut down (its loop no longer runs)."""
+        return self._stop.is_set()
+
+    def camera_perception(self):
+        """The actions' perception when it sees through vision on the camera the page shows
+        (its target rule judges the page's faces), else ``None``."""
+        return getattr(self.asm.meal, "perception", None) if self._actions_vision() is not None \
+            else None
+
+    def _actions_vision(self):
+        if getattr(self.asm, "camera", None) is not None:
+            return None
+        return getattr(getattr(self.asm.meal, "perception", None), "vision", None)
 
     def _grab_frame(self) -> None:
+        """Take a frame with its detections, in the loop's thread: the actions' vision has
+        looked (or not) at the plant's frame already.  The plant renders at its own camera
+        rate (``camera.FPS`` under the panel) whenever a frame is due; a ``--camera`` source
+        is read at most ``camera.FPS`` times a second."""
+        from .camera import FPS, perceived
+
         now = time.monotonic()
-        if now - self._frame_wall < self._frame_period:
+        if now - self._watched > 1.0:
             return
-        self._frame_wall = now
         src = getattr(self.asm, "camera", None)
         if src is not None:                      # --camera: the page shows that source
+            if now - self._frame_wall < 1.0 / FPS:
+                return
+            self._frame_wall = now
             f = src.read()
-            if f is not None:
-                self._frame = f
+            if f is not None and not (self._view[1] is not None and f.time == self._view[1].time):
+                self._view = (self._view[0] + 1, f, None, None)
             return
         f = self.asm.plant.camera_frame()
-        if f is not None and getattr(f, "image", None) is not None:
+        seq, last = self._view[:2]
+        same = f is not None and last is not None and f.time == last.time
+        if not same:                             # a new exposure: a new frame number
+            seq += 1
+        v = self._actions_vision()
+        det = perceived(v, f, seq) if v is not None else None
+        if same:
+            f = last                             # vision may have looked at it since
+        elif f is not None and getattr(f, "image", None) is not None:
             import dataclasses
             f = dataclasses.replace(f, image=f.image.copy())
-        self._frame = f
+        q = np.array(self.asm.plant.joint_state().q, float)   # the arm's report, with the frame
+        self._view = (seq, f, det, q)            # one assignment: read whole by the page
 
     # ------------------------------------------------------------------ the loop
     def _run(self) -> None:
