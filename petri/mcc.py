@@ -225,7 +225,7 @@ def answer(g, props, file=None) -> list[str]:
     """``FORMULA …`` lines for ``props`` on the reachability graph ``g``."""
     import numpy as np
 
-    from .ctl import _Ctx
+    from ._ctl_array import _Ctx
 
     ctx = _Ctx(g)
     lines = []

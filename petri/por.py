@@ -382,7 +382,8 @@ def check_invariant(net: Net, formula: str, max_states: int | None = None) -> In
     When it fails, ``trace`` reaches a marking that violates ``formula``
     (nearest in the reduced graph) and ``marking`` is that marking.
     """
-    from .ctl import _Ctx, names_in, parse
+    from ._ctl_array import _Ctx
+    from .ctl import names_in, parse
 
     f = parse(formula, net)
     places, trans = names_in(f)

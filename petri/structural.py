@@ -21,8 +21,6 @@ from __future__ import annotations
 import weakref
 from math import gcd
 
-import numpy as np
-
 from .errors import PetriError
 from .net import Net
 
@@ -37,21 +35,22 @@ class StructuralLimit(PetriError):
     """An enumeration (semiflows, siphons) grew beyond its configured limit."""
 
 
-def _normalise(row: np.ndarray) -> np.ndarray:
+def _normalise(y: dict) -> dict:
     g = 0
-    for x in row:
-        if x:
-            g = gcd(g, int(x))
-    return row // g if g > 1 else row
+    for x in y.values():
+        g = gcd(g, x)
+    return {i: x // g for i, x in y.items()} if g > 1 else y
 
 
-def semiflows(c: np.ndarray, limit: int = 20000) -> list[np.ndarray]:
+def semiflows(c, limit: int = 20000) -> list:
     """Minimal-support non-negative integer solutions ``y ≥ 0, y ≠ 0`` of ``yᵀ C = 0``.
 
     Parameters
     ----------
     c : ndarray, shape (n, m)
-        Rows are the unknowns (places for P-semiflows).
+        Rows are the unknowns (places for P-semiflows).  Returns int64 arrays;
+        :func:`p_invariants`, :func:`t_invariants` and :func:`structural_bounds`
+        run the same algorithm on the net's arcs without numpy (:func:`_semiflow_dicts`).
     limit : int
         Abort with :class:`StructuralLimit` when the working set exceeds it.
 
@@ -64,13 +63,44 @@ def semiflows(c: np.ndarray, limit: int = 20000) -> list[np.ndarray]:
     Rows are sparse (``{index: coefficient}``), so memory follows the number
     of arcs, not ``n²``: a ring of 2,000 places needs a few megabytes.
     """
+    import numpy as np
+
     c = np.asarray(c, dtype=np.int64)
     n, m = c.shape
-    rows: list[tuple[dict, dict, frozenset]] = []
     nz_rows, nz_cols = np.nonzero(c)
     cdicts: list[dict] = [{} for _ in range(n)]
     for i, j in zip(nz_rows.tolist(), nz_cols.tolist()):
         cdicts[i][j] = int(c[i, j])
+    out = []
+    for y in _semiflow_dicts(cdicts, m, limit):
+        v = np.zeros(n, dtype=np.int64)
+        for i, k in y.items():
+            v[i] = k
+        out.append(v)
+    return out
+
+
+def _incidence_rows(net: Net, transpose: bool = False) -> list[dict]:
+    """The incidence matrix as sparse rows ``{column: coefficient}``: per place over the
+    transitions (per transition over the places with ``transpose``), exact Python ints."""
+    rows: list[dict] = [{} for _ in (net.transitions if transpose else net.places)]
+    for t, tr in enumerate(net.transitions):
+        for arcs, sign in ((tr.outputs, 1), (tr.inputs, -1)):
+            for name, w in arcs:
+                p = net.place_index[name]
+                i, j = (t, p) if transpose else (p, t)
+                v = rows[i].get(j, 0) + sign * w
+                if v:
+                    rows[i][j] = v
+                else:
+                    rows[i].pop(j, None)
+    return rows
+
+
+def _semiflow_dicts(cdicts: list[dict], m: int, limit: int) -> list[dict]:
+    """:func:`semiflows` of the sparse rows ``cdicts`` (``m`` columns), each as
+    ``{row: coefficient}`` with coprime coefficients."""
+    n = len(cdicts)
     rows = [(cdicts[i], {i: 1}, frozenset((i,))) for i in range(n)]
     for j in range(m):
         zero, pos, neg = [], [], []
@@ -86,13 +116,7 @@ def semiflows(c: np.ndarray, limit: int = 20000) -> list[np.ndarray]:
         rows = _minimal_support_split(zero, new)
         if len(rows) > limit:
             raise StructuralLimit(f"more than {limit} candidate semiflows")
-    out = []
-    for _, y, _ in rows:
-        v = np.zeros(n, dtype=np.int64)
-        for i, k in y.items():
-            v[i] = k
-        out.append(_normalise(v))
-    return out
+    return [_normalise(y) for _, y, _ in rows]
 
 
 def _combine(a, b, j):
@@ -172,31 +196,47 @@ def _minimal_support_split(zero, new):
 _CACHE: "weakref.WeakKeyDictionary[Net, dict]" = weakref.WeakKeyDictionary()
 
 
-def net_semiflows(net: Net, limit: int = 300) -> list[np.ndarray]:
-    """P-semiflows of ``net`` (cached per net; ``[]`` when the search exceeds ``limit``)."""
+def _net_semiflow_dicts(net: Net, limit: int = 300) -> list[dict]:
+    """P-semiflows of ``net`` as ``{place index: weight}`` (cached per net; ``[]`` when the
+    search exceeds ``limit``)."""
     memo = _CACHE.setdefault(net, {})
     if limit not in memo:
         try:
-            memo[limit] = semiflows(net.incidence, limit)
+            memo[limit] = _semiflow_dicts(_incidence_rows(net), len(net.transitions), limit)
         except StructuralLimit:
             memo[limit] = []
     return memo[limit]
 
 
+def net_semiflows(net: Net, limit: int = 300) -> list:
+    """P-semiflows of ``net`` as int64 arrays (cached per net; ``[]`` when the search exceeds
+    ``limit``)."""
+    import numpy as np
+
+    out = []
+    for y in _net_semiflow_dicts(net, limit):
+        v = np.zeros(len(net.places), dtype=np.int64)
+        for i, k in y.items():
+            v[i] = k
+        out.append(v)
+    return out
+
+
+def _sorted_supports(ys, names, index):
+    out = [{names[i]: y[i] for i in sorted(y)} for y in ys]
+    return sorted(out, key=lambda d: [index[k] for k in d])
+
+
 def p_invariants(net: Net, limit: int = 20000) -> list[dict[str, int]]:
     """Minimal semi-positive P-invariants ``y`` (``yᵀ C = 0``) as ``{place: weight}``."""
-    ys = semiflows(net.incidence, limit)
-    names = net.place_names
-    out = [{names[i]: int(v) for i, v in enumerate(y) if v} for y in ys]
-    return sorted(out, key=lambda d: [net.place_index[k] for k in d])
+    ys = _semiflow_dicts(_incidence_rows(net), len(net.transitions), limit)
+    return _sorted_supports(ys, net.place_names, net.place_index)
 
 
 def t_invariants(net: Net, limit: int = 20000) -> list[dict[str, int]]:
     """Minimal semi-positive T-invariants ``x`` (``C x = 0``) as ``{transition: count}``."""
-    xs = semiflows(net.incidence.T, limit)
-    names = net.transition_names
-    out = [{names[i]: int(v) for i, v in enumerate(x) if v} for x in xs]
-    return sorted(out, key=lambda d: [net.transition_index[k] for k in d])
+    xs = _semiflow_dicts(_incidence_rows(net, transpose=True), len(net.places), limit)
+    return _sorted_supports(xs, net.transition_names, net.transition_index)
 
 
 def structural_bounds(net: Net, limit: int = 300) -> list[int | None]:
@@ -205,16 +245,16 @@ def structural_bounds(net: Net, limit: int = 300) -> list[int | None]:
     A P-invariant ``y`` gives ``m(p) ≤ y·m0 / y(p)`` for every reachable ``m``;
     a place whose every incidence is ``≤ 0`` stays at or below ``m0(p)``.
     """
-    m0 = np.array(net.initial_marking, dtype=np.int64)
+    m0 = net.initial_marking
     bounds: list[int | None] = [p.capacity for p in net.places]
     # a place no transition adds to never exceeds its initial tokens
-    for p in np.flatnonzero((net.incidence <= 0).all(axis=1)):
-        if bounds[p] is None or m0[p] < bounds[p]:
-            bounds[p] = int(m0[p])
-    for y in net_semiflows(net, limit):
-        tot = int(y @ m0)
-        for p in np.flatnonzero(y):
-            b = tot // int(y[p])
+    for p, row in enumerate(_incidence_rows(net)):
+        if all(v <= 0 for v in row.values()) and (bounds[p] is None or m0[p] < bounds[p]):
+            bounds[p] = m0[p]
+    for y in _net_semiflow_dicts(net, limit):
+        tot = sum(k * m0[i] for i, k in y.items())
+        for p in sorted(y):
+            b = tot // y[p]
             if bounds[p] is None or b < bounds[p]:
                 bounds[p] = b
     return bounds
@@ -227,9 +267,20 @@ def is_covered_by_p_invariants(net: Net) -> bool:
 
 # ---------------------------------------------------------------- siphons and traps
 def _pre_post_sets(net: Net):
-    pre = net.pre > 0
-    post = net.post > 0
+    """``(pre, post)``: per transition, the sets of its input and output places (indices)."""
+    idx = net.place_index
+    pre = [frozenset(idx[p] for p, w in t.inputs if w > 0) for t in net.transitions]
+    post = [frozenset(idx[p] for p, w in t.outputs if w > 0) for t in net.transitions]
     return pre, post
+
+
+def _by_place(sets, P):
+    """Per place, the transitions whose set (of :func:`_pre_post_sets`) holds it."""
+    out = [set() for _ in range(P)]
+    for t, ps in enumerate(sets):
+        for p in ps:
+            out[p].add(t)
+    return out
 
 
 def siphons(net: Net, limit: int = 5000, *, _trap: bool = False) -> list[list[str]]:
@@ -245,7 +296,9 @@ def siphons(net: Net, limit: int = 5000, *, _trap: bool = False) -> list[list[st
     pre, post = _pre_post_sets(net)
     if _trap:
         pre, post = post, pre
-    P, T = pre.shape
+    P = len(net.places)
+    takes, puts = _by_place(pre, P), _by_place(post, P)
+    inputs = [sorted(ps) for ps in pre]
     found: set[frozenset] = set()
     visited: set[frozenset] = set()
     budget = [limit * 20]
@@ -259,16 +312,13 @@ def siphons(net: Net, limit: int = 5000, *, _trap: bool = False) -> list[list[st
             raise StructuralLimit(f"siphon search exceeded {limit * 20} steps")
         if any(f <= s for f in found):
             return
-        idx = sorted(s)
-        into = post[idx].any(axis=0)
-        outof = pre[idx].any(axis=0)
-        bad = np.flatnonzero(into & ~outof)
-        if bad.size == 0:
+        into = set().union(*(puts[p] for p in s))
+        bad = into.difference(*(takes[p] for p in s))
+        if not bad:
             found.add(s)
             return
-        t = bad[0]
-        for p in np.flatnonzero(pre[:, t]):
-            grow(s | {int(p)})
+        for p in inputs[min(bad)]:
+            grow(s | {p})
 
     for p in range(P):
         grow(frozenset([p]))
@@ -293,13 +343,14 @@ def minimal_traps(net: Net, limit: int = 5000) -> list[list[str]]:
 def max_trap_in(net: Net, places) -> list[str]:
     """The largest trap contained in ``places`` (possibly empty)."""
     pre, post = _pre_post_sets(net)
+    takes = _by_place(pre, len(net.places))
     s = {net.place_index[p] for p in places}
     changed = True
     while changed:
         changed = False
         for p in sorted(s):
-            for t in np.flatnonzero(pre[p]):
-                if not any(post[q, t] for q in s):
+            for t in sorted(takes[p]):
+                if not post[t] & s:
                     s.discard(p)
                     changed = True
                     break
@@ -308,23 +359,30 @@ def max_trap_in(net: Net, places) -> list[str]:
 
 def is_free_choice(net: Net) -> bool:
     """Free choice (extended): transitions sharing an input place have equal presets."""
-    pre = net.pre > 0
-    for p in range(pre.shape[0]):
-        ts = np.flatnonzero(pre[p])
-        for a in ts[1:]:
-            if not np.array_equal(pre[:, a], pre[:, ts[0]]):
-                return False
+    pre, _ = _pre_post_sets(net)
+    for ts in _by_place(pre, len(net.places)):
+        if len({pre[t] for t in ts}) > 1:
+            return False
     return True
+
+
+def _weights(arcs) -> int:
+    return sum(w for _, w in arcs)
 
 
 def is_state_machine(net: Net) -> bool:
     """Every transition has exactly one input and one output place (weight 1)."""
-    return bool(((net.pre.sum(axis=0) == 1) & (net.post.sum(axis=0) == 1)).all())
+    return all(_weights(t.inputs) == 1 and _weights(t.outputs) == 1 for t in net.transitions)
 
 
 def is_marked_graph(net: Net) -> bool:
     """Every place has exactly one input and one output transition (weight 1)."""
-    return bool(((net.pre.sum(axis=1) == 1) & (net.post.sum(axis=1) == 1)).all())
+    into, out = [0] * len(net.places), [0] * len(net.places)
+    for t in net.transitions:
+        for arcs, acc in ((t.outputs, into), (t.inputs, out)):
+            for p, w in arcs:
+                acc[net.place_index[p]] += w
+    return all(i == 1 and o == 1 for i, o in zip(into, out))
 
 
 def commoner(net: Net, limit: int = 5000) -> dict:

@@ -10,15 +10,11 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
-from petri import behaviour as B
 from petri import structural as S
 from petri.ctl import check, to_text
 from petri.errors import Unbounded
-from petri.fast import reachability_graph
 
-__all__ = ["verify_net", "structural_summary", "trace_markings", "REPORT_VERSION"]
+__all__ = ["verify_net", "structural_summary", "trace_markings", "explore", "REPORT_VERSION"]
 
 REPORT_VERSION = 1
 
@@ -57,14 +53,51 @@ def structural_summary(net, limit: int = 2000) -> dict:
 
 
 def _is_invariant(net, places) -> bool:
-    y = np.zeros(len(net.places), dtype=np.int64)
-    for p in places:
-        y[net.place_index[p]] = 1
-    return bool((y @ net.incidence == 0).all())
+    """Whether the token sum over ``places`` is a P-invariant (every transition adds to
+    them as many tokens as it takes)."""
+    inside = {net.place_index[p] for p in places}
+    for t in net.transitions:
+        arcs = [(p, w) for p, w in t.outputs] + [(p, -w) for p, w in t.inputs]
+        if sum(w for p, w in arcs if net.place_index[p] in inside):
+            return False
+    return True
+
+
+def explore(net, max_states=None, progress=None, engine: str = "auto"):
+    """The reachability graph the checks run on: for ``engine="auto"`` the plain one of
+    :mod:`petri.plaingraph` (no numpy, numba or scipy to load) up to its
+    :data:`~petri.plaingraph.PLAIN_MAX_STATES` states, else the compiled one of
+    :mod:`petri.fast`; ``"plain"`` or ``"compiled"`` forces one (``robobk verify --engine``)."""
+    if engine not in ("auto", "plain", "compiled"):
+        raise ValueError(f"engine must be 'auto', 'plain' or 'compiled', not {engine!r}")
+    if engine != "compiled":
+        from petri.plaingraph import PLAIN_MAX_STATES, plain_graph
+
+        give_up = PLAIN_MAX_STATES if engine == "auto" else None
+        if max_states is not None:
+            give_up = max_states if give_up is None else min(give_up, max_states)
+        g = plain_graph(net, give_up)
+        if g is not None:
+            return g
+    from petri.fast import reachability_graph
+
+    return reachability_graph(net, max_states, progress=progress)
+
+
+def behaviour(g) -> dict:
+    """The behavioural summary of ``g`` (:func:`petri.behaviour.behaviour`), computed by the
+    engine that explored it."""
+    if getattr(g, "engine", None) == "plain":
+        from petri.plaingraph import behaviour as plain
+
+        return plain(g)
+    from petri.behaviour import behaviour as compiled
+
+    return compiled(g)
 
 
 def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=None,
-               progress=None, timing_config=None) -> dict:
+               progress=None, timing_config=None, engine: str = "auto") -> dict:
     """Check ``net`` and its properties.
 
     Parameters
@@ -74,6 +107,9 @@ def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=No
     max_states : int or None
     source : str, optional
         The net file, for the report.
+    engine : str
+        The reachability graph's engine (:func:`explore`); every engine gives the same report
+        but for ``timings`` and ``engine``.
     timing_config : path, optional
         The supervisor configuration timing the timed properties (default: the property
         file's ``timing.config``; ``verification.timing``).
@@ -102,7 +138,7 @@ def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=No
         "timings": {},
     }
     try:
-        g = reachability_graph(net, max_states, progress=progress)
+        g = explore(net, max_states, progress, engine)
     except Unbounded as exc:
         from petri.coverability import coverability
         from petri.errors import PetriError
@@ -122,9 +158,10 @@ def verify_net(net, props=None, *, max_states: int | None = 5_000_000, source=No
         rep["timings"]["total"] = time.perf_counter() - t0
         return rep
     rep["timings"]["explore"] = g.seconds
-    rep.update(bounded=True, states=g.num_states, edges=g.num_edges)
+    rep.update(bounded=True, states=g.num_states, edges=g.num_edges,
+               engine=getattr(g, "engine", "compiled"))
     t = time.perf_counter()
-    rep["behaviour"] = B.behaviour(g)
+    rep["behaviour"] = behaviour(g)
     rep["timings"]["behaviour"] = time.perf_counter() - t
     t = time.perf_counter()
     rep["structural"] = structural_summary(net)

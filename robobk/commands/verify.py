@@ -47,6 +47,9 @@ def register(sub):
     p.add_argument("--max-states", type=integer(1), default=5_000_000, metavar="N",
                    help="stop after N reachable markings (default: %(default)s)")
     p.add_argument("--progress", action="store_true", help="progress line on stderr")
+    p.add_argument("--engine", choices=("auto", "plain", "compiled"), default="auto",
+                   help="reachability graph: plain Python, compiled (numba), or auto: plain up "
+                        "to 20,000 states, then compiled (default: %(default)s; same report)")
     p.set_defaults(func=run)
 
 
@@ -123,7 +126,8 @@ def run(args) -> int:
     props = load_properties(prop_path, net) if prop_path else None
     try:
         rep = verify_net(net, props, max_states=args.max_states, source=str(path),
-                         progress=True if args.progress else None, timing_config=args.config)
+                         progress=True if args.progress else None, timing_config=args.config,
+                         engine=args.engine)
     except StateSpaceLimit as exc:
         print(f"robobk verify: {args.net}: {exc}", file=sys.stderr)
         return EXIT_LIMIT

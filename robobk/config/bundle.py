@@ -162,43 +162,20 @@ _CACHE: dict = {}
 def _graph(model, max_states: int = 200_000):
     """The reachability graph of a small model, explored in plain Python.
 
-    ``petri.fast`` compiles its search for each net (seconds); for the bound model's 322
-    markings the plain breadth-first search of :func:`petri.statespace.explore` takes
-    milliseconds.  The result has what :func:`petri.ctl.check` reads.
+    ``petri.fast`` and the compiled CTL kernels load numpy, numba and scipy (seconds); for
+    the bound model's 322 markings the plain graph of :mod:`petri.plaingraph` takes
+    milliseconds and :func:`petri.ctl.check` checks it without numpy.
     """
-    import numpy as np
-    from petri.statespace import explore
+    from petri.plaingraph import plain_graph
 
-    ss = explore(model, max_states)
-    n = ss.num_states
-    marks = np.array(ss.markings, dtype=np.int64).reshape(n, len(model.places))
-    src = np.array([e[0] for e in ss.edges], dtype=np.int64)
-    offsets = np.searchsorted(src, np.arange(n + 1)).astype(np.int64)
-    dst = np.array([e[2] for e in ss.edges], dtype=np.int64)
-    trans = np.array([e[1] for e in ss.edges], dtype=np.int64)
-    pred = np.array([p for p, _ in ss.parent], dtype=np.int64)
-    pred_t = np.array([t for _, t in ss.parent], dtype=np.int64)
-    return _SmallGraph(model, None, marks, pred, pred_t, offsets, dst, trans, len(ss.edges), 0.0)
+    g = plain_graph(model, max_states)
+    if g is None:  # too large, or unbounded: the explicit search names which
+        from petri.errors import StateSpaceLimit
+        from petri.statespace import explore
 
-
-def _small_graph_class():
-    from petri.fast import ReachabilityGraph
-
-    class SmallGraph(ReachabilityGraph):
-        def marking(self, i):
-            return tuple(int(x) for x in self.states[i])
-
-        def marking_array(self):
-            return self.states
-
-        def tokens(self, place):
-            return self.states[:, self.net.place_index[place]]
-
-    return SmallGraph
-
-
-def _SmallGraph(*args):
-    return _small_graph_class()(*args)
+        explore(model, max_states)
+        raise StateSpaceLimit(max_states, max_states + 1)
+    return g
 
 
 def _verdicts(digest, net, config, limits):

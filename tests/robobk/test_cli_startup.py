@@ -65,3 +65,44 @@ def test_the_compiled_engine_does_load_numba():
     assert r["code"] == 0
     assert "reachable markings: 23" in r["out"]
     assert "numba" in r["heavy"] and "numpy" in r["heavy"]
+
+
+def test_small_verify_loads_no_heavy_library(tmp_path):
+    # CTL, invariants, siphons/traps, liveness and the timed T1-T6 of the feeding net, all on
+    # the plain graph (tests/petri/test_plaingraph.py: the same report as the compiled one)
+    r = probe("verify", str(FEEDING), "--json", "--out", str(tmp_path))
+    assert r["code"] == 0
+    rep = json.loads(r["out"][r["out"].index("{"):])
+    assert rep["engine"] == "plain" and rep["states"] == 23 and rep["all_hold"]
+    assert {p["id"] for p in rep["properties"]} >= {"P1", "P7", "T1", "T6"}
+    assert rep["structural"]["p_invariants"] and rep["behaviour"]["live"] is not None
+    assert r["heavy"] == []
+
+
+def test_the_compiled_verify_does_load_numba(tmp_path):
+    # the control of the test above: the same command on the compiled graph
+    r = probe("verify", "--engine", "compiled", str(FEEDING), "--json", "--out", str(tmp_path))
+    assert r["code"] == 0
+    assert json.loads(r["out"][r["out"].index("{"):])["engine"] == "compiled"
+    assert "numba" in r["heavy"] and "numpy" in r["heavy"]
+
+
+def test_the_bundle_check_loads_no_compiled_kernels():
+    # robobk.config.bundle's check before motion: the bound model's properties on the plain
+    # graph (robobk.safety itself still imports numpy, which simulate/run load anyway)
+    code = ("import sys, json\n"
+            "from petri.io import load_net\n"
+            "from robobk.config.bundle import verify_bundle\n"
+            "from robobk.safety import load_safety_limits\n"
+            "from robobk.supervisor import load_config\n"
+            "cfg = 'models/supervisor.yaml'\n"
+            "res = verify_bundle(load_net('models/feeding.net.yaml'), load_config(cfg), "
+            "load_safety_limits(cfg))\n"
+            "print(json.dumps({'res': res, 'mods': sorted(sys.modules)}))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                       env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out["res"]["P1"] is True and out["res"]["P9e"] is True
+    assert not {"numba", "llvmlite", "scipy"} & {m.split(".")[0] for m in out["mods"]}
+    assert "petri.plaingraph" in out["mods"] and "petri.fast" not in out["mods"]
