@@ -80,6 +80,7 @@ def _model(args) -> int:
     from .verify_model import run as verify_model
 
     print("robobk verify model: deprecated, use robobk verify-model", file=sys.stderr)
+    args.printed = None  # the old spelling has no --printed
     return verify_model(args)
 
 
