@@ -8,6 +8,7 @@ trace, states and loop, on the shipped nets, the MCC nets and random small nets.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -34,11 +35,15 @@ def formulas(net):
     """CTL formulas over ``net``'s first places and transitions: every operator, and both
     verdicts on most nets (so that counterexamples and witnesses are compared)."""
     p, q = net.place_names[0], net.place_names[-1]
-    t = net.transition_names[0]
-    return ["AG !deadlock", "EF deadlock", f"AG EF {p}", f"EF ({p} & {q})", f"AG ({p} -> AF !{p})",
-            f"EG {p}", f"E[!{q} U {p}]", f"A[true U {q}]", f"AG ({p} -> EX[{t}] true)",
-            f"AX[!{t}] {p}", f"enabled({t}) | AX {q}", f"AG ({p} + 2 * {q} <= 3)",
-            f"E[true U[!{t}] {q}]", f"EF (EG !{p})", f"!EF {p} | AG {q}"]
+    out = ["AG !deadlock", "EF deadlock", f"AG EF {p}", f"EF ({p} & {q})", f"AG ({p} -> AF !{p})",
+           f"EG {p}", f"E[!{q} U {p}]", f"A[true U {q}]", f"AG ({p} + 2 * {q} <= 3)",
+           f"EF (EG !{p})", f"!EF {p} | AG {q}", "AG EG true"]
+    # a transition whose name the parser reads (a product's are "a|b")
+    t = next((n for n in net.transition_names if re.fullmatch(r"[A-Za-z_]\w*", n)), None)
+    if t is not None:
+        out += [f"AG ({p} -> EX[{t}] true)", f"AX[!{t}] {p}", f"enabled({t}) | AX {q}",
+                f"E[true U[!{t}] {q}]"]
+    return out
 
 
 def result(r):
