@@ -1,4 +1,4 @@
-"""What the command line imports: ``--help`` and a small ``check`` start without the heavy
+"""What the command line imports: ``--help``, a small ``check`` and ``verify`` start without the heavy
 libraries (numpy, numba, Drake, OpenCV); a large net still gets the compiled engine.
 
 Not timed (times belong to ``python -m benchmarks startup``): these assert which modules a
