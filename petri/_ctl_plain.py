@@ -36,7 +36,8 @@ class PlainCtx:
         return next(i for i, x in enumerate(z) if x)
 
     def trans_ids(self, name):
-        return {i for i, t in enumerate(self.g.net.transitions) if t.name == name or t.label == name}
+        return {i for i, t in enumerate(self.g.net.transitions)
+                if t.name == name or t.label == name}
 
     def edge_mask(self, label):
         if label is None:

@@ -244,7 +244,8 @@ def check(g, formula) -> CheckResult:
     """Check ``formula`` at the initial state of ``g`` and explain the verdict.
 
     ``g`` is a :class:`~petri.fast.ReachabilityGraph` or a
-    :class:`~petri.plaingraph.PlainGraph`, or a net (explored first); ``formula`` a string or a parsed tree.
+    :class:`~petri.plaingraph.PlainGraph`, or a net (explored first); ``formula`` a string
+    or a parsed tree.
 
     A failed formula gets a counterexample (a witness of its negation in
     negation normal form: ``AG φ`` fails along a shortest path to a ``¬φ``

@@ -1,4 +1,4 @@
-"""The reachability graph of a small net in plain Python, for ``robobk verify`` and the bundle check.
+"""The reachability graph of a small net in plain Python (``robobk verify``, the bundle check).
 
 :func:`petri.fast.reachability_graph` explores millions of states per second, but a
 process that uses it, with the compiled CTL and SCC kernels, first imports numpy, numba

@@ -66,8 +66,10 @@ def assert_same_graph(net, pg, g):
         assert result(check(pg, f)) == result(check(g, f)), text
 
 
-@pytest.mark.parametrize("path", [ROOT / "models" / "feeding.net.yaml", ROOT / "models" / "plant.net.yaml",
-                                  ROOT / "models" / "faults.net.yaml"] + SMALL_MCC,
+SHIPPED = [ROOT / "models" / f"{n}.net.yaml" for n in ("feeding", "plant", "faults")]
+
+
+@pytest.mark.parametrize("path", SHIPPED + SMALL_MCC,
                          ids=lambda p: p.parent.name if p.name == "model.pnml" else p.name)
 def test_plain_graph_equals_the_compiled_one(path):
     net = load_net(path)

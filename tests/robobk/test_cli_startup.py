@@ -1,5 +1,6 @@
-"""What the command line imports: ``--help``, a small ``check`` and ``verify`` start without the heavy
-libraries (numpy, numba, Drake, OpenCV); a large net still gets the compiled engine.
+"""What the command line imports: ``--help``, a small ``check`` and a small ``verify`` start
+without the heavy libraries (numpy, numba, Drake, OpenCV); a large net still gets the compiled
+engine.
 
 Not timed (times belong to ``python -m benchmarks startup``): these assert which modules a
 fresh process holds once the command has run, which is what the start-up time depends on.
