@@ -177,6 +177,10 @@ class Supervisor:
         # the pause, which the others' from_X8 stands for when nothing is to be remembered)
         best = max(set(outs), key=outs.count) if outs else None
         self.emergency_marking = None
+        # the places every stop marks (the feeding net's X8): a marking with all of them is
+        # a stop already, whatever memory it keeps, and a further e-stop leaves it as it is
+        common = set.intersection(*(set(i for i, _ in o) for o in outs)) if outs else set()
+        self._stop_places = tuple(sorted(common))
         if best is not None and 2 * outs.count(best) > len(outs):
             m = [0] * len(net.places)
             for i, w in best:
@@ -276,7 +280,7 @@ class Supervisor:
         if not cands:
             rec = self._reject(evd, "not enabled")
             if (ev.signal == self.config.emergency_label and self.emergency_marking is not None
-                    and self.marking != self.emergency_marking):
+                    and self.marking != self.emergency_marking and not self._stopped()):
                 # an e-stop the net cannot take (a net without u8 here) still stops the robot
                 self._force(reason="emergency not enabled", broken=[])
             return rec
@@ -285,6 +289,10 @@ class Supervisor:
             self.post(self.config.emergency_label, source="supervisor:ambiguous")
             return rec
         return self._fire(cands[0], evd)
+
+    def _stopped(self) -> bool:
+        """Whether the marking is a stop already: every place a stop marks holds a token."""
+        return bool(self._stop_places) and all(self.marking[i] > 0 for i in self._stop_places)
 
     def _reject(self, evd, reason, **extra) -> dict:
         rec = self.log.write("reject", self.now(), event=evd, reason=reason,

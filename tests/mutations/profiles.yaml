@@ -73,3 +73,12 @@ mutations:
         and outs(t)[0][0] != hold}
     kills:
       - tests/robobk/test_profiles.py::test_the_approach_speed_of_a_profile_is_the_one_the_meal_runs
+  - id: second-stop-forces-over-a-stopped-pause
+    mechanism: an e-stop in a stop that keeps a pause's memory is refused, not forced (a forced stop refuses the caregiver's release)
+    file: robobk/supervisor/core.py
+    find: |
+        and self.marking != self.emergency_marking and not self._stopped()):
+    replace: |
+        and self.marking != self.emergency_marking):
+    kills:
+      - "tests/robobk/test_supervisor.py::test_a_second_stop_after_a_stopped_pause_keeps_the_stop_it_is_in"

@@ -505,3 +505,23 @@ def test_a_pause_without_its_memory_is_a_broken_invariant_and_forces_the_stop(fe
     assert sup.halted and sup.place == "X8" and sup.marking_dict() == {"X8": 1, "from_X8": 1}
     sup2 = Supervisor(feeding_net, IdealPlant(), {n: Action for n in names})
     assert sup2.inject_marking({"X9": 1, "from_X1": 1, "from_X5": 1}) is False and sup2.halted
+
+
+def test_a_second_stop_after_a_stopped_pause_keeps_the_stop_it_is_in(feeding_net):
+    # a pause at the face, then a stop (X9 -> X8 keeps the pause's memory until the
+    # release), then the load cell's own stop: the arm is stopped already, so the second u8
+    # is refused as not enabled and the marking stays
+    plant = IdealPlant()
+    names = {p.action for p in feeding_net.places if p.action}
+    sup = Supervisor(feeding_net, plant, {n: Action for n in names})
+    sup.inject_marking({"X6": 1})
+    drive(sup, "u10")
+    drive(sup, "u8")
+    assert sup.marking_dict() == {"X8": 1, "from_X6": 1}
+    drive(sup, "u8")
+    assert sup.marking_dict() == {"X8": 1, "from_X6": 1}
+    assert sup.rejected[-1]["reason"] == "not enabled"
+    # not forced: a forced stop refuses every later event, the caregiver's release included
+    assert not sup.halted
+    drive(sup, "u9")
+    assert sup.marking_dict() == {"X9": 1, "from_X8": 1}
