@@ -13,17 +13,17 @@ plant's ``bite_taken``, a button on the arm), or when the person says so (the pa
 bite).  The thresholds and times are data:
 ``models/panel.yaml``, key ``mouth_open`` (:class:`MouthOpen`).
 
-The ratio comes from :func:`mouth_open_ratio`: vision's face mesh on the frame's pixels
-(:class:`robobk.vision.Vision`); a frame without an image (the ideal plant) falls back to
-the simulated camera's ground truth (``frame.truth["mouth_open_ratio"]``), standing in as
-the detectors of :mod:`robobk.sim.perception` do.  No mouth seen: ``None``, and the
-approach waits.
+The ratio comes from the meal's perception: vision's face mesh on the frame's pixels
+(:func:`mouth_open_ratio`, :class:`robobk.vision.Vision`), or, when the meal was given the
+simulated sensor (:class:`robobk.sim.perception.SimulatedPerception`, ``--no-camera``), that
+sensor's reading.  A frame without an image gives no ratio (never the simulator's truth): no
+mouth seen is ``None``, and the approach waits.
 
 Examples
 --------
 >>> from robobk.plants import CameraFrame
->>> mouth_open_ratio(CameraFrame(0.0, None, {"mouth_open_ratio": 0.5}))
-0.5
+>>> mouth_open_ratio(CameraFrame(0.0, None, {"mouth_open_ratio": 0.5})) is None
+True
 >>> mouth_open_ratio(None) is None
 True
 >>> load_mouth_params().hold_s
@@ -106,9 +106,7 @@ def mouth_open_ratio(frame, faces=None) -> float | None:
             with _LOCK:
                 faces = v.faces(frame)
         return None if not faces or faces[0].mouth_ratio is None else float(faces[0].mouth_ratio)
-    truth = getattr(frame, "truth", None) or {}
-    r = truth.get("mouth_open_ratio")
-    return None if r is None else float(r)
+    return None                  # no pixels, no mouth: the simulator's truth never stands in
 
 
 class _Ctx:
@@ -153,10 +151,15 @@ class MouthGate(Action):
         if self.ready is None:
             return
         frame = ctx.plant.camera_frame()
-        seen = getattr(getattr(self.meal, "perception", None), "vision", None)
-        faces = seen.faces(frame) if seen is not None and frame is not None \
-            and frame.image is not None else None      # the actions' own detections
-        r = mouth_open_ratio(frame, faces)
+        perception = getattr(self.meal, "perception", None)
+        own = getattr(perception, "mouth_open_ratio", None)   # the simulated sensor's reading
+        if own is not None:
+            r = own(frame)
+        else:
+            seen = getattr(perception, "vision", None)
+            faces = seen.faces(frame) if seen is not None and frame is not None \
+                and frame.image is not None else None      # the actions' own detections
+            r = mouth_open_ratio(frame, faces)
         c = self.cfg
         if self.want == "open":
             ok, hold = r is not None and r > self.open_ratio, c.hold_s

@@ -84,6 +84,11 @@ class SimulatedPerception:
         """The simulator knows whether the scoop took food (a camera on the forearm does not)."""
         return None if frame is None else frame.truth.get("spoon_loaded")
 
+    def mouth_open_ratio(self, frame):
+        """The simulator knows how open the mouth is (the chosen sensor, never a fallback)."""
+        r = None if frame is None else (frame.truth or {}).get("mouth_open_ratio")
+        return None if r is None else float(r)
+
     def face(self, frame, q):
         return locate_face(frame, principal=self.principal)
 

@@ -20,3 +20,12 @@ mutations:
         if False:
     kills:
       - tests/robobk/test_run_twin.py::test_a_real_arm_never_acts_on_the_twins_view_or_the_simulated_sensor
+  - id: mouth-ratio-falls-back-to-truth
+    mechanism: a frame without pixels gives no mouth ratio (the simulator's truth never stands in for the camera)
+    file: robobk/feeding/mouth.py
+    find: |
+        return None                  # no pixels, no mouth: the simulator's truth never stands in
+    replace: |
+        return (frame.truth or {}).get("mouth_open_ratio")
+    kills:
+      - "tests/robobk/test_mouth_open_meal.py::test_a_frame_without_pixels_gives_no_mouth_whatever_the_simulator_knows"

@@ -48,3 +48,16 @@ def test_a_person_who_never_opens_the_mouth_gets_no_approach():
     assert waiting and waiting[-1] - waiting[0] >= 5.0, waiting[:1] + waiting[-1:]
     assert r.meal.face is not None                          # the face was found and centred
     assert r.plant.person.mouth_open is False
+
+
+def test_a_frame_without_pixels_gives_no_mouth_whatever_the_simulator_knows():
+    # ground truth never decides: with the camera's detectors, a frame that carries no image
+    # (the ideal plant) gives no ratio, so the approach waits; only the simulated sensor,
+    # chosen for the meal, reads the simulator's mouth
+    from robobk.feeding.mouth import mouth_open_ratio
+    from robobk.plants import CameraFrame
+    from robobk.sim.perception import SimulatedPerception
+
+    frame = CameraFrame(0.0, None, {"mouth_open_ratio": 0.5})
+    assert mouth_open_ratio(frame) is None
+    assert SimulatedPerception().mouth_open_ratio(frame) == 0.5
